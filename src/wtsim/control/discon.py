@@ -39,11 +39,13 @@ from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 
 import numpy as np
-from numba import njit
+from numba import carray, njit
 
 from wtsim.control import swap
 from wtsim.control.interface import CMD, COMMANDS, MEAS, MEASUREMENTS, N_BLADES, N_CMD, N_MEAS
 from wtsim.errors import ControllerError
+from wtsim.numerics.ffi import (CLOCK_GETTIME_ADDRESS, address_of, call_void_p5, f32_ptr, f64_ptr,
+                                function_address, i32_ptr, i64_ptr, monotonic_ns, u8_ptr)
 
 # --------------------------------------------------------------------------------------
 # constants of the protocol (record numbers live in wtsim.control.swap)
@@ -134,11 +136,24 @@ def nint(x: float) -> int:
     return int(math.copysign(math.floor(abs(x) + 0.5), x))
 
 
-# ---- compiled host side of a time-step call (the Python path costs ~25 us a call)
-# packed int vector: [n_const, n_meas, i_cur_pitch, i_contactor, i_status, i_time,
-#                     const_idx..., meas_dst..., meas_src..., ret_idx (N_CMD)...,
-#                     pos_contactor, pos_brake, pos_pitch1, i_brake_torque, check_idx (6)...]
+# ---- compiled host side of a call (the Python path cost ~25 us a call; from the compiled
+# plant step a controller sample now costs no Python at all)
+# packed int vector iv: [n_const, n_meas, i_cur_pitch, i_contactor, i_status, i_time,
+#                        const_idx..., meas_dst..., meas_src..., ret_idx (N_CMD)...,
+#                        pos_contactor, pos_brake, pos_pitch1, i_brake_torque, check_idx (6)...]
 # host vector hv: [last_pitch_demand_1, contactor, status, time, brake_torque_demand, max_log]
+# call arguments (int64, DisconController._args): addresses of the function and of every
+# buffer, see A_* below; stats: [calls, ns inside the foreign function]
+A_FN, A_SWAP, A_FAIL, A_INFILE, A_OUTNAME, A_MSG, A_ROOT, A_ROOT_LEN = range(8)
+A_IV, A_N_IV, A_CV, A_N_CV, A_HV, A_STATS, A_LAST_MEAS, A_CLOCK, A_TIMESPEC = range(8, 17)
+N_ARGS = 17
+
+CALL_OK = 0
+CALL_WARNED = 1        # aviFAIL > 0: a message, the run goes on
+CALL_FAILED = 2        # aviFAIL < 0: the controller failed
+CALL_REJECTED = 3      # a host-side check (ServoDyn CheckDLLReturnValues) rejected a record
+CALL_CLOSED = 4        # the library was unloaded
+_SWAP_SIZE = swap.SWAP_SIZE
 @njit(cache=True)
 def _nint(x):
     return math.copysign(math.floor(abs(x) + 0.5), x)
@@ -184,6 +199,57 @@ def _swap_retrieve(s, iv, out, hv, n_cmd):
     hv[0] = out[iv[c + 2]]
     hv[4] = s[iv[c + 3]] if brake == BRAKE_TORQUE_FROM_RECORD else 0.0
     return 0
+
+
+@njit(cache=True)
+def discon_call(a, status, t, meas):
+    """The foreign call with the records filled for ``status`` at time ``t`` (ServoDyn
+    Fill_avrSWAP + CallBladedLegacyDLL): resets aviFAIL and avcMSG, restores avcOUTNAME
+    to the root name, times the call into the stats; returns aviFAIL."""
+    s = carray(f32_ptr(a[A_SWAP]), _SWAP_SIZE)
+    iv = carray(i64_ptr(a[A_IV]), a[A_N_IV])
+    cv = carray(f64_ptr(a[A_CV]), a[A_N_CV])
+    hv = carray(f64_ptr(a[A_HV]), 6)
+    hv[2] = status
+    hv[3] = t
+    _swap_fill(s, iv, cv, meas, hv)
+    lm = carray(f64_ptr(a[A_LAST_MEAS]), meas.shape[0])
+    lm[:] = meas
+    fail = carray(i32_ptr(a[A_FAIL]), 1)
+    fail[0] = 0
+    msg = carray(u8_ptr(a[A_MSG]), 1)
+    msg[0] = 0
+    n = a[A_ROOT_LEN]
+    out = carray(u8_ptr(a[A_OUTNAME]), n + 1)
+    root = carray(u8_ptr(a[A_ROOT]), n)
+    out[:n] = root
+    out[n] = 0
+    st = carray(i64_ptr(a[A_STATS]), 2)
+    t0 = monotonic_ns(a[A_CLOCK], a[A_TIMESPEC])
+    call_void_p5(a[A_FN], a[A_SWAP], a[A_FAIL], a[A_INFILE], a[A_OUTNAME], a[A_MSG])
+    st[1] += monotonic_ns(a[A_CLOCK], a[A_TIMESPEC]) - t0
+    st[0] += 1
+    return fail[0]
+
+
+@njit(cache=True)
+def discon_sample(a, t, meas, out):
+    """A time-step call (status 1) with the commands read back into ``out``; returns
+    CALL_OK, CALL_WARNED, CALL_FAILED, CALL_REJECTED or CALL_CLOSED (``out`` is
+    untouched unless OK or WARNED).  The one path of every time-step call: the plant's
+    compiled step (:class:`wtsim.control.external.DisconBlock`) and
+    :meth:`DisconController.step`."""
+    if a[A_FN] == 0:
+        return CALL_CLOSED
+    fail = discon_call(a, 1.0, t, meas)
+    if fail < 0:
+        return CALL_FAILED
+    s = carray(f32_ptr(a[A_SWAP]), _SWAP_SIZE)
+    iv = carray(i64_ptr(a[A_IV]), a[A_N_IV])
+    hv = carray(f64_ptr(a[A_HV]), 6)
+    if _swap_retrieve(s, iv, out, hv, out.shape[0]):
+        return CALL_REJECTED
+    return CALL_WARNED if fail > 0 else CALL_OK
 
 
 def _check_tables() -> None:
@@ -534,9 +600,7 @@ class DisconController:
 
         # the swap array (float32, shared with the DLL)
         self.swap = np.zeros(swap.SWAP_SIZE, dtype=np.float32)
-        self._swap_ptr = self.swap.ctypes.data_as(ctypes.POINTER(ctypes.c_float))
         self._fail = ctypes.c_int(0)
-        self._fail_ref = ctypes.byref(self._fail)
 
         # record indices, looked up by name once
         ix = swap.index
@@ -626,31 +690,70 @@ class DisconController:
             [self._pos_contactor, self._pos_brake, self._pos_pitch1, self._i_brake_torque],
             self._check_idx]).astype(np.int64)
         self._cv = self._const_val.astype(np.float64)
+        # host state, in arrays the compiled call shares: hv (see _swap_fill), the last
+        # measurements (repeated in the final call), call statistics [calls, ns]
         self._hv = np.zeros(6)
+        self._hv[1] = 1.0                      # contactor: ServoDyn's GenState starts at 1
         self._hv[5] = swap.MAX_LOGGING_CHANNELS
+        self._last_meas = np.zeros(N_MEAS)
+        self._stats = np.zeros(2, dtype=np.int64)
+        self._root_buf = np.frombuffer(root, dtype=np.uint8).copy()
+        self._timespec = np.zeros(2, dtype=np.int64)
 
-        # state
-        self.call_count = 0
-        self.call_time_ns = 0
         self.messages: list[str] = []
         self.trace: list[tuple[float, int, int]] | None = [] if trace else None
         self.log_channels: list[tuple[str, str]] = []
-        self.brake_torque_demand_n_m = 0.0
-        self._contactor = 1.0
-        self._last_pitch_dem1 = 0.0
-        self._last_t = 0.0
-        self._last_meas: np.ndarray | None = None
         self._started = False
         self._finished = False
         self._closed = False
 
         self.library = DisconLibrary(library_path)
+        self._args = np.zeros(N_ARGS, dtype=np.int64)
+        a = self._args
+        a[A_FN] = function_address(self.library.fn)
+        a[A_SWAP] = address_of(self.swap)
+        a[A_FAIL] = address_of(self._fail)
+        a[A_INFILE] = address_of(self._infile)
+        a[A_OUTNAME] = address_of(self._outname)
+        a[A_MSG] = address_of(self._msg)
+        a[A_ROOT] = address_of(self._root_buf)
+        a[A_ROOT_LEN] = self._root_buf.size
+        a[A_IV], a[A_N_IV] = address_of(self._iv), self._iv.size
+        a[A_CV], a[A_N_CV] = address_of(self._cv), self._cv.size
+        a[A_HV] = address_of(self._hv)
+        a[A_STATS] = address_of(self._stats)
+        a[A_LAST_MEAS] = address_of(self._last_meas)
+        a[A_CLOCK] = CLOCK_GETTIME_ADDRESS
+        a[A_TIMESPEC] = address_of(self._timespec)
 
     # ---------------------------------------------------------------- public API
+    @property
+    def call_count(self) -> int:
+        """Foreign DISCON calls made so far."""
+        return int(self._stats[0])
+
+    @property
+    def call_time_ns(self) -> int:
+        """Wall time spent inside the foreign DISCON calls so far, ns (CLOCK_MONOTONIC
+        around each call)."""
+        return int(self._stats[1])
+
     @property
     def call_time_s(self) -> float:
         """Wall time spent inside the foreign DISCON calls so far, s."""
         return self.call_time_ns * 1e-9
+
+    @property
+    def brake_torque_demand_n_m(self) -> float:
+        """Shaft-brake torque demand of the last call (record 107, with brake status 16)."""
+        return float(self._hv[4])
+
+    @property
+    def call_args(self) -> np.ndarray:
+        """The int64 argument vector of :func:`discon_call` / :func:`discon_sample`
+        (addresses of the function and of this instance's buffers); valid while the
+        instance is open."""
+        return self._args
 
     @property
     def started(self) -> bool:
@@ -669,26 +772,46 @@ class DisconController:
             raise ControllerError(f"{self._name()}: already started (a DISCON instance takes one first call)")
         meas = self._check_meas(meas)
         self.swap[:] = 0.0
-        self._contactor = 1.0  # ServoDyn: GenState initialised to 1
-        self._last_pitch_dem1 = float(meas[self._meas_pitch1])  # ServoDyn: BlPitchCom = BlPitchInit
+        self._hv[1] = 1.0                              # ServoDyn: GenState initialised to 1
+        self._hv[0] = float(meas[self._meas_pitch1])   # ServoDyn: BlPitchCom = BlPitchInit
         self._started = True
-        self._fill(meas, STATUS_FIRST_CALL, t)
-        self._call(STATUS_FIRST_CALL, t)
+        self._call(STATUS_FIRST_CALL, t, meas)
         self._read_log_channel_names()
         return self._retrieve(out)
 
     def step(self, t: float, meas: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
         """A time-step call (status 1); returns the commands as :meth:`start`.
 
-        The records are filled and read back by compiled code (:func:`_swap_fill`,
-        :func:`_swap_retrieve`), the foreign call is :meth:`_call`."""
+        The call is :func:`discon_sample`, the same compiled path the plant's step
+        uses; :meth:`sample_result` handles what it reports."""
         if not self._started:
             raise ControllerError(f"{self._name()}: step() before start()")
         if self._finished or self._closed:
             raise ControllerError(f"{self._name()}: step() after the final call")
-        self._fill(self._check_meas(meas), STATUS_TIME_STEP, t)
-        self._call(STATUS_TIME_STEP, t)
-        return self._retrieve(out)
+        meas = self._check_meas(meas)
+        if out is None:
+            out = np.empty(N_CMD, dtype=np.float64)
+        elif out.shape != (N_CMD,) or out.dtype != np.float64:
+            raise ValueError(f"command vector must be float64 of shape ({N_CMD},)")
+        self.sample_result(discon_sample(self._args, float(t), meas, out), t)
+        return out
+
+    def sample_result(self, code: int, t: float) -> None:
+        """Act on what a time-step call reported (:func:`discon_sample`): keep the
+        trace, note a warning (aviFAIL > 0), raise :class:`DisconFailure` (aviFAIL < 0)
+        or :class:`DisconProtocolError` naming the rejected record."""
+        code = int(code)
+        if code == CALL_CLOSED:
+            raise ControllerError(f"{self._name()}: library is closed")
+        fail = int(self._fail.value)
+        if self.trace is not None:
+            self.trace.append((float(t), STATUS_TIME_STEP, fail))
+        if code == CALL_OK:
+            return
+        if code == CALL_REJECTED:
+            self._host_checks(t)                     # raises, naming the record
+            raise AssertionError("compiled and Python host-side checks disagree")
+        self._failure(fail, STATUS_TIME_STEP, t)
 
     def finish(self, t: float | None = None, meas: np.ndarray | None = None) -> None:
         """Final call (status -1), made once if the controller was started; later
@@ -696,9 +819,8 @@ class DisconController:
         if not self._started or self._finished or self._closed:
             return
         self._finished = True
-        t = self._last_t if t is None else t
-        self._fill(None if meas is None else self._check_meas(meas), STATUS_FINAL_CALL, t)
-        self._call(STATUS_FINAL_CALL, t)
+        t = float(self._hv[3]) if t is None else t
+        self._call(STATUS_FINAL_CALL, t, self._last_meas.copy() if meas is None else self._check_meas(meas))
 
     def close(self) -> None:
         """Make the final call if still due (a failure there is kept in
@@ -711,6 +833,7 @@ class DisconController:
             self._note(f"final call failed: {exc}")
         finally:
             self._closed = True
+            self._args[A_FN] = 0                  # compiled callers now get CALL_CLOSED
             self.library.close()
 
     def log_values(self) -> np.ndarray:
@@ -740,45 +863,27 @@ class DisconController:
             raise ValueError(f"measurement vector must have shape ({N_MEAS},), got {m.shape}")
         return m
 
-    def _fill(self, meas: np.ndarray | None, status: int, t: float) -> None:
-        """Host -> DLL records, as ServoDyn's Fill_avrSWAP, with status and time (compiled:
-        :func:`_swap_fill`); ``meas`` None repeats the last measurements."""
-        if meas is None:
-            meas = self._last_meas if self._last_meas is not None else np.zeros(N_MEAS)
-        hv = self._hv
-        hv[0], hv[1], hv[2], hv[3] = self._last_pitch_dem1, self._contactor, status, t
-        _swap_fill(self.swap, self._iv, self._cv, meas, hv)
-        self._last_meas = meas
-
-    def _call(self, status: int, t: float) -> int:
-        """The one checked DISCON call on the filled records: calls, times the call and
-        handles aviFAIL and avcMSG (the host-side checks come with :meth:`_retrieve`)."""
-        lib = self.library
-        if lib.fn is None:
+    def _call(self, status: int, t: float, meas: np.ndarray) -> int:
+        """The first and the final call (the time-step calls are :meth:`step` and the
+        compiled step): both through :func:`discon_call`, then aviFAIL and avcMSG handled
+        as for every call."""
+        if self.library.fn is None or self._args[A_FN] == 0:
             raise ControllerError(f"{self._name()}: library is closed")
-        self._last_t = float(t)
-        self._fail.value = 0
-        self._msg[0] = b"\0"
-        ctypes.memmove(self._outname, self._root, len(self._root))
-        self._outname[len(self._root)] = b"\0"
-
-        t0 = time.perf_counter_ns()
-        lib.fn(self._swap_ptr, self._fail_ref, self._infile, self._outname, self._msg)
-        self.call_time_ns += time.perf_counter_ns() - t0
-        self.call_count += 1
-
-        fail = int(self._fail.value)
+        fail = int(discon_call(self._args, float(status), float(t), meas))
         if self.trace is not None:
             self.trace.append((float(t), int(status), fail))
         if fail != 0:
-            text = self._message()
-            if fail < 0:
-                what = text or "(no message)"
-                raise DisconFailure(
-                    f"{self._name()} reported a failure at t = {t:.6g} s (status {status}): {what}",
-                    library=str(lib.path), time_s=float(t), status=int(status), message=text)
-            self._note(f"t = {t:.6g} s: {text}")
+            self._failure(fail, status, t)
         return fail
+
+    def _failure(self, fail: int, status: int, t: float) -> None:
+        text = self._message()
+        if fail < 0:
+            what = text or "(no message)"
+            raise DisconFailure(
+                f"{self._name()} reported a failure at t = {t:.6g} s (status {status}): {what}",
+                library=str(self.library.path), time_s=float(t), status=int(status), message=text)
+        self._note(f"t = {t:.6g} s: {text}")
 
     def _message(self) -> str:
         size = min(nint(self.swap.item(self._i_msg_size)), len(self._msg))
@@ -823,11 +928,9 @@ class DisconController:
             out = np.empty(N_CMD, dtype=np.float64)
         elif out.shape != (N_CMD,) or out.dtype != np.float64:
             raise ValueError(f"command vector must be float64 of shape ({N_CMD},)")
-        hv = self._hv
-        if _swap_retrieve(self.swap, self._iv, out, hv, N_CMD):
-            self._host_checks(self._last_t)              # raises, naming the record
+        if _swap_retrieve(self.swap, self._iv, out, self._hv, N_CMD):
+            self._host_checks(float(self._hv[3]))        # raises, naming the record
             raise AssertionError("compiled and Python host-side checks disagree")
-        self._contactor, self._last_pitch_dem1, self.brake_torque_demand_n_m = hv[1], hv[0], hv[4]
         return out
 
     def _read_log_channel_names(self) -> None:

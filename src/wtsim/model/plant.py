@@ -462,7 +462,7 @@ def build_plant(turbine: Turbine, wind: str | UniformWindParams, controller: str
 
 def _external(turbine, spec, run_dir, dt, controller_dt, op, th0, allow_remote=False):
     from wtsim.control.discon import DisconController, prepare_rosco_param_file
-    from wtsim.control.external import ExternalController
+    from wtsim.control.external import DisconBlock, ExternalController
 
     if run_dir is None:
         raise ValueError("an external controller needs a run directory")
@@ -492,5 +492,5 @@ def _external(turbine, spec, run_dir, dt, controller_dt, op, th0, allow_remote=F
     rate = controller_rate(interval, dt, "--controller-dt")
     dc = DisconController(lib, param, dt_controller=dt * rate, dt_sim=dt,
                           out_root=str(run_dir / "wtsim"), n_blades=turbine.deck.n_blades)
-    return ExternalController("controller", dc, rate=rate, initial_torque_n_m=op.gen_torque_n_m,
-                              initial_pitch_rad=th0), label
+    return DisconBlock("controller", dc, rate=rate, initial_torque_n_m=op.gen_torque_n_m,
+                       initial_pitch_rad=th0), label

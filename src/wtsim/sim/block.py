@@ -26,6 +26,13 @@ Python-side blocks (``python_update = True``), such as an external DISCON
 controller, cannot be compiled: the scheduler copies their held outputs from their
 state (they must have no feedthrough) and the runner calls
 :meth:`Block.py_update` at their sample instants.
+
+A compiled block that now and then needs the host (a DISCON controller: its first
+call, a failure or a message) names one of its states ``request_state``; its
+update kernel sets that state non-zero to ask.  The compiled step then stops after
+the current base step and the runner calls :meth:`Block.serve` with the block's
+state and inputs of that step; ``serve`` handles the request (or raises) and clears
+the state.  No Python runs for the block in the steps between requests.
 """
 from __future__ import annotations
 
@@ -67,6 +74,7 @@ class Block:
     feedthrough: ClassVar[frozenset[str]] = frozenset()
     Params: ClassVar[type[Params]] = Params
     python_update: ClassVar[bool] = False
+    request_state: ClassVar[str | None] = None
 
     # numba dispatchers (module-level @njit functions), set by subclasses
     output_kernel: ClassVar[Any] = None
@@ -85,6 +93,8 @@ class Block:
             raise ValueError(f"block {name!r}: feedthrough names unknown inputs {sorted(unknown)}")
         if self.python_update and self.feedthrough:
             raise ValueError(f"block {name!r}: a Python-side block must not feed through")
+        if self.request_state is not None and self.request_state not in {s.name for s in self.states}:
+            raise ValueError(f"block {name!r}: request_state {self.request_state!r} is not one of its states")
         connect = dict(connect or {})
         bad = set(connect) - {s.name for s in self.inputs}
         if bad:
@@ -125,6 +135,11 @@ class Block:
 
     def py_update(self, t: float, dt: float, x: np.ndarray, u: np.ndarray) -> None:
         """Python-side state update (only for ``python_update`` blocks)."""
+        raise NotImplementedError
+
+    def serve(self, t: float, x: np.ndarray, u: np.ndarray) -> None:
+        """Handle the request the update kernel raised at time ``t`` (only for blocks
+        with a ``request_state``); must clear that state or raise."""
         raise NotImplementedError
 
     def close(self) -> None:

@@ -40,8 +40,8 @@ def block_costs_us(diagram, n: int = 2000) -> dict[str, float]:
     out: dict[str, float] = {}
     params = {b.name: b.pack_params() for b in d.blocks}
     for b in d.blocks:
-        if b.python_update:
-            continue
+        if b.python_update or b.request_state is not None:
+            continue            # calls out of the plant (a controller): timed by the block itself
         x0, x1 = d.store.offsets[b.name]
         x = xs[x0:x1]
         u = sig[d.in_index[b.name]]

@@ -94,6 +94,11 @@ class Simulation:
         self._py = [(b, diagram.store.offsets[b.name], diagram.in_index[b.name])
                     for b in diagram.py_blocks]
         self._rates = [b.rate for b in diagram.py_blocks]
+        self._req = []
+        for b in diagram.request_blocks:
+            x0, x1 = diagram.store.offsets[b.name]
+            self._req.append((b, (x0, x1), diagram.in_index[b.name],
+                              x0 + diagram.state_offset(b, b.request_state)))
         m = diagram._module
         self._outputs, self._update, self._chunk, self._record, self._outputs_record = (
             m.outputs_phase, m.update_phase, m.run_chunk, m.record_row, m.outputs_record)
@@ -133,7 +138,8 @@ class Simulation:
                 if self.rec is not None and self.rec.free == 0:
                     self.rec.flush()
                 if self._next_py_due(k) == k:
-                    self._single(k)
+                    if self._single(k):
+                        self._serve(k)
                     self.k = k + 1
                     continue
                 n = min(self._next_py_due(k), k_end, k + self.max_chunk) - k
@@ -142,16 +148,19 @@ class Simulation:
                     while n > 1 and self._rows_in(k, n) > self.rec.free:
                         n = max(1, n // 2)
                 row0 = self.rec.row if self.rec is not None else 0
-                row = self._chunk(k, n, d.dt, d.sig, d.store.x, d.params, d.index, d.scratch,
-                                  self._rbuf, row0, self._rix, self._rev)
+                row, done, req = self._chunk(k, n, d.dt, d.sig, d.store.x, d.params, d.index,
+                                             d.scratch, self._rbuf, row0, self._rix, self._rev)
                 if self.rec is not None:
                     self.rec.row = row
-                self.k = k + n
+                if req:                        # a failing request leaves k at its step
+                    self.k = k + done - 1
+                    self._serve(self.k)
+                self.k = k + done
         finally:
             self.timing.wall_s += time.perf_counter() - t0
             self.timing.steps = self.k
 
-    def _single(self, k: int) -> None:
+    def _single(self, k: int) -> bool:
         d = self.d
         t = k * d.dt
         if self.rec is not None:
@@ -162,7 +171,18 @@ class Simulation:
         for b, (x0, x1), idx in self._py:
             if k % b.rate == 0:
                 b.py_update(t, d.dt * b.rate, d.store.x[x0:x1], d.sig[idx])
-        self._update(k, t, d.dt, d.sig, d.store.x, d.params, d.index, d.scratch)
+        return self._update(k, t, d.dt, d.sig, d.store.x, d.params, d.index, d.scratch)
+
+    def _serve(self, k: int) -> None:
+        """Host requests raised in the updates of step k (the signal buffer still holds
+        that step's outputs): each requesting block's ``serve`` with its state and inputs."""
+        d = self.d
+        x = d.store.x
+        for b, (x0, x1), idx, ri in self._req:
+            if x[ri] != 0.0:
+                b.serve(k * d.dt, x[x0:x1], d.sig[idx])
+                if x[ri] != 0.0:
+                    raise RuntimeError(f"block {b.name!r}: serve() left its request standing")
 
 
 def run_batch(sim: Simulation, tmax: float, progress=None, progress_every_s: float = 1.0) -> None:
