@@ -22,8 +22,9 @@ from wtsim.sim.runner import Recorder, Simulation, run_batch
 from wtsim.sim.scheduler import Diagram
 
 CONFIGS = (
-    ("rigid_builtin", "builtin", "step:8,14@60", {}),
-    ("rigid_rosco", "rosco", "step:8,14@60", {}),
+    ("table_builtin", "builtin", "step:8,14@60", {"aero": "rotor_effective"}),
+    ("table_rosco", "rosco", "step:8,14@60", {"aero": "rotor_effective"}),
+    ("rigid_bem_rosco", "rosco", "step:8,14@60", {"aero": "bem"}),
     ("rigid_bem_turbulent_rosco", "rosco", "turbulent:14,B,seed=1", {"aero": "bem"}),
     ("rigid_bem_turbulent_dfig_rosco", "rosco", "turbulent:14,B,seed=1", {"aero": "bem", "generator": "dfig"}),
     ("flexible_bem_turbulent_rosco", "rosco", "turbulent:14,B,seed=1", {"aero": "bem", "structure": "linear"}),

@@ -169,7 +169,7 @@ def test_momentum_equals_blade_element_per_annulus(elements, U, tsr, pitch_deg):
 def test_ode_equilibrium_is_the_equilibrium_bem(nrel5mw):
     """Without tilt and yaw the induction ODE's own equilibrium (the initial state)
     is the element-wise equilibrium BEM: same induction, same power and thrust."""
-    blk = BEMAero.from_turbine(nrel5mw, tilt_rad=0.0, tangential_iterations=3)
+    blk = BEMAero.from_turbine(nrel5mw, tilt_rad=0.0, tangential_iterations=3, unsteady_airfoil=False)
     p = blk.pack_params()
     for U, om, pitch in ((11.4, 1.2671, 0.0), (8.0, 0.94, 0.0), (16.0, 1.2671, np.radians(11.5))):
         u = blk.input_vector(U, om, pitch)
@@ -182,5 +182,7 @@ def test_ode_equilibrium_is_the_equilibrium_bem(nrel5mw):
         assert oe["aero_thrust_n"] == pytest.approx(oq["aero_thrust_n"], rel=2e-4)
         # and the rates vanish there
         x1 = xe.copy()
-        K.bem_update(0.0, 0.01, x1, u, p)
+        y = np.zeros(blk.n_outputs())
+        K.bem_output(0.0, x1, u, y, p)            # the update uses the output's rotor evaluation
+        K.bem_update(0.0, 0.01, x1, u, p, y)
         assert np.max(np.abs(x1 - xe)) < 1e-9 * U

@@ -17,7 +17,8 @@ RPM = np.pi / 30.0
 
 @pytest.fixture(scope="module")
 def aero(nrel5mw):
-    return BEMAero.from_turbine(nrel5mw)
+    # the quasi-steady airfoil: these checks are of the BEM itself (CCBlade-like numbers)
+    return BEMAero.from_turbine(nrel5mw, unsteady_airfoil=False)
 
 
 def test_signals_and_sizes(aero):
@@ -104,7 +105,7 @@ def test_signs_and_magnitudes_at_rated(aero):
 
 
 def test_per_blade_wind_variant(nrel5mw, aero):
-    pb = BEMAeroPerBlade.from_turbine(nrel5mw)
+    pb = BEMAeroPerBlade.from_turbine(nrel5mw, unsteady_airfoil=False)
     assert [s.name for s in pb.inputs][0] == "blade_wind_speed_m_s"
     assert pb.inputs[0].size == 3
     x = aero.initial_state()
@@ -146,7 +147,7 @@ def test_robust_over_operating_range(nrel5mw, aero, yaw_deg):
             y = np.zeros(aero.n_outputs())
             for _ in range(50):
                 K.bem_output(0.0, x2, u, y, p)
-                K.bem_update(0.0, 0.01, x2, u, p)
+                K.bem_update(0.0, 0.01, x2, u, p, y)
             assert np.all(np.isfinite(x2)) and np.all(np.isfinite(y))
     assert flags_seen <= {0, 1, 2, 3, 4, 5}
     assert {0, 1, 4} <= flags_seen
@@ -159,7 +160,7 @@ def test_degenerate_inputs_do_not_fail(aero):
         u = aero.input_vector(U, om, 0.0, 0.0, 0.0)
         x = aero.equilibrium_state(u, p)
         K.bem_output(0.0, x, u, y, p)
-        K.bem_update(0.0, 0.01, x, u, p)
+        K.bem_update(0.0, 0.01, x, u, p, y)
         assert np.all(np.isfinite(y)) and np.all(np.isfinite(x))
     # parked rotor in wind: no rotation, no torque sign surprise, drag on the blades
     u = aero.input_vector(20.0, 0.0, np.radians(90.0))
@@ -169,7 +170,7 @@ def test_degenerate_inputs_do_not_fail(aero):
 
 
 def test_quasi_steady_mode(nrel5mw):
-    blk = BEMAero.from_turbine(nrel5mw, dynamic_inflow=False, tilt_rad=0.0)
+    blk = BEMAero.from_turbine(nrel5mw, dynamic_inflow=False, tilt_rad=0.0, unsteady_airfoil=False)
     p = blk.pack_params()
     u0 = blk.input_vector(11.4, 1.2671, 0.0)
     u1 = blk.input_vector(11.4, 1.2671, np.radians(2.0))
@@ -177,12 +178,12 @@ def test_quasi_steady_mode(nrel5mw):
     y = np.zeros(blk.n_outputs())
     K.bem_output(0.0, x, u1, y, p)
     T_first = y[K.Y_THRUST]
-    K.bem_update(0.0, 0.01, x, u1, p)
+    K.bem_update(0.0, 0.01, x, u1, p, y)
     K.bem_output(0.01, x, u1, y, p)
     # no lag: the new equilibrium at once, and the state is its induction
     assert y[K.Y_THRUST] == pytest.approx(T_first, rel=1e-12)
     assert np.allclose(x, K.quasi_steady_induction(np.zeros(14), u1, p))
-    dyn = BEMAero.from_turbine(nrel5mw, tilt_rad=0.0)
+    dyn = BEMAero.from_turbine(nrel5mw, tilt_rad=0.0, unsteady_airfoil=False)
     assert T_first == pytest.approx(dyn.evaluate(u1)["aero_thrust_n"], rel=1e-3)
     assert blk.evaluate(u0)["aero_thrust_n"] > T_first
 

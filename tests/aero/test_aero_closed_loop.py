@@ -1,5 +1,6 @@
-"""The BEM in the closed loop with ROSCO (rigid blades): above-rated steady states
-against OpenFAST, and the yawed-flow trends of the aerodynamics issue."""
+"""The BEM in the closed loop with ROSCO (rigid blades): steady states against OpenFAST
+(../shared/reference/openfast_nrel5mw_rosco_steady.csv, the aerodynamics issue's limits:
+thrust 5 %, power 4 %, pitch 0.75 deg; rotor speed 1 %), and the yawed-flow trends."""
 from __future__ import annotations
 
 import numpy as np
@@ -10,8 +11,8 @@ from wtsim.session import simulate
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("wind", [16.0, 20.0])
-def test_bem_above_rated_against_openfast(wind, nrel5mw, tmp_path):
+@pytest.mark.parametrize("wind", [8.0, 11.4, 16.0, 20.0])
+def test_bem_steady_states_against_openfast(wind, nrel5mw, tmp_path):
     ref = steady_reference()[wind]
     r = simulate(nrel5mw, "rosco", str(wind), 150.0, tmp_path, stats_from=100.0, aero="bem")
     ch = r.summary["channels"]

@@ -72,14 +72,18 @@ def run(blocks, dt, n, channels):
 
 
 # ------------------------------------------------------------ dynamic inflow
-def test_pitch_step_thrust_undershoot_and_recovery(nrel5mw):
+@pytest.mark.parametrize("ua", [False, True], ids=["quasi-steady-airfoil", "unsteady-airfoil"])
+def test_pitch_step_thrust_undershoot_and_recovery(nrel5mw, ua):
     """+2 deg collective pitch at 11.4 m/s, 12.1 rpm: the thrust drops at once below
     its new equilibrium (the induction is still that of the heavier loading) and
     recovers to the new equilibrium-BEM value with a time constant of the order of
-    R/U; after 5 R/U it is within 1 %."""
+    R/U; after 5 R/U it is within 1 %.  With the unsteady airfoil model the drop itself
+    takes the airfoils' circulatory time (up to c/(2W b1), under 1 s at the root), then
+    the same dynamic-inflow recovery follows."""
     U, om = 11.4, 12.1 * RPM
     t_step, dt = 1.0, 0.01
-    aero = BEMAero.from_turbine(nrel5mw, initial_wind=U, initial_rotor_speed=om, initial_pitch=0.0)
+    aero = BEMAero.from_turbine(nrel5mw, initial_wind=U, initial_rotor_speed=om, initial_pitch=0.0,
+                                unsteady_airfoil=ua)
     R_U = R_TIP / U
     n = int(round((t_step + 6 * R_U) / dt))
     data = run(plant(aero, U, om, 0.0, 0.0, np.radians(2.0), t_step), dt, n,
@@ -90,7 +94,8 @@ def test_pitch_step_thrust_undershoot_and_recovery(nrel5mw):
     # the run starts in equilibrium: nothing moves before the step
     assert np.ptp(T[:k0]) / T[0] < 2e-4
     # equilibrium-BEM thrust at the new pitch, at the azimuths of the record
-    new = BEMAero.from_turbine(nrel5mw, initial_wind=U, initial_rotor_speed=om, initial_pitch=np.radians(2.0))
+    new = BEMAero.from_turbine(nrel5mw, initial_wind=U, initial_rotor_speed=om, initial_pitch=np.radians(2.0),
+                               unsteady_airfoil=ua)
     p_new = new.pack_params()
     x_new = new.initial_state()
 
@@ -100,17 +105,26 @@ def test_pitch_step_thrust_undershoot_and_recovery(nrel5mw):
     T0 = T[k0 - 1]
     T_eq = t_eq(k0)
     drop = T0 - T_eq
-    assert drop / T0 == pytest.approx(0.134, abs=0.01)                 # 748 -> 647 kN
-    # at once below the new equilibrium: the undershoot is more than a third of the drop
-    assert T[k0] < T_eq - 0.35 * drop
-    assert T[k0:].min() == pytest.approx(T[k0], rel=1e-3)
+    # 748 -> 647 kN (unsteady airfoil: 720 -> 625 kN, the steady lift of the DU sections
+    # being capped at C_nalpha (alpha - alpha0), see bem.py)
+    assert drop / T0 == pytest.approx(0.134, abs=0.01)
+    k1 = k0
+    if ua:
+        # the airfoils' lag: only part of the drop in the first step, all of it well within R/U
+        # (the slow Kelvin-chain term, b1 = 0.14, takes c/(2 W b1) ~ 0.8 s at the root)
+        assert T0 - T[k0] < 0.9 * (T0 - T[k0:].min())
+        k1 = k0 + int(np.argmin(T[k0:k0 + int(round(R_U / dt))]))
+        assert 0.0 < t[k1] - t_step < 0.2 * R_U
+    # below the new equilibrium: the undershoot is more than a third of the drop
+    assert T[k1] < T_eq - 0.35 * drop
+    assert T[k1:].min() == pytest.approx(T[k1], rel=1e-3)
     # recovery: monotone (apart from the 3P ripple of the tilted rotor) and of order R/U
     rev3 = int(round(2 * np.pi / 3 / om / dt))
-    smooth = np.convolve(T[k0:], np.ones(rev3) / rev3, mode="valid")
+    smooth = np.convolve(T[k1:], np.ones(rev3) / rev3, mode="valid")
     assert np.all(np.diff(smooth) > -1e-6 * T0)
-    gap0 = T_eq - T[k0]
-    i63 = k0 + int(np.argmax(T_eq - T[k0:] <= np.exp(-1.0) * gap0))
-    tau = t[i63] - t_step
+    gap0 = T_eq - T[k1]
+    i63 = k1 + int(np.argmax(T_eq - T[k1:] <= np.exp(-1.0) * gap0))
+    tau = t[i63] - t[k1]
     assert 0.2 * R_U < tau < 2.0 * R_U
     i5 = k0 + int(round(5 * R_U / dt))
     assert abs(T[i5] - t_eq(i5)) / t_eq(i5) < 0.01
@@ -133,10 +147,10 @@ def test_time_step_convergence_of_the_induction_ode(nrel5mw):
         for k in range(int(round(8.0 / dt))):
             t = k * dt
             u[2] = (om * t) % (2 * np.pi)
+            K.bem_output(t, x, u, y, p)
             if abs(t - round(t)) < 1e-9:
-                K.bem_output(t, x, u, y, p)
                 out.append(y[K.Y_THRUST])
-            K.bem_update(t, dt, x, u, p)
+            K.bem_update(t, dt, x, u, p, y)
         res[dt] = np.array(out)
     span = res[0.0025].max() - res[0.0025].min()
     assert span > 3e4
@@ -148,7 +162,7 @@ def test_time_step_convergence_of_the_induction_ode(nrel5mw):
 def _yaw_run(nrel5mw, yaw_deg, U=8.0, rpm=8.97705, t_end=50.0, t_avg=20.0):
     om = rpm * RPM
     aero = BEMAero.from_turbine(nrel5mw, initial_wind=U, initial_rotor_speed=om, initial_pitch=0.0,
-                                initial_yaw_error=np.radians(yaw_deg))
+                                initial_yaw_error=np.radians(yaw_deg), unsteady_airfoil=False)
     dt = 0.01
     n = int(round(t_end / dt))
     N = aero.params.n_elements

@@ -60,7 +60,14 @@ def test_local_cluster_campaign_equals_direct_runs_and_resumes(tmp_path):
     for name in CASES:
         direct = run_scenario(load_scenario(d / "cases" / f"{name}.yaml"), tmp_path / "direct" / name)
         a = json.loads((d / "results" / name / "summary.json").read_text())["channels"]
-        assert a == direct.summary["channels"], name
+        b = direct.summary["channels"]
+        # equal to round-off (seen: the last digit of one std differed between the worker
+        # process and this one, with identical means, minima and maxima)
+        assert a.keys() == b.keys(), name
+        for ch in a:
+            assert a[ch]["unit"] == b[ch]["unit"]
+            for k in ("mean", "std", "min", "max"):
+                assert a[ch][k] == pytest.approx(b[ch][k], rel=1e-9, abs=1e-9), (name, ch, k)
     csv_path, rep = write_report(d)
     text = rep.read_text()
     assert "4 of 4 cases completed" in text and "data:image/png;base64" in text

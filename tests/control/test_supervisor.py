@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from wtsim.control.supervisor import EMERGENCY, NORMAL_STOP, PRODUCTION, STARTUP
+from wtsim.control.supervisor import EMERGENCY, NORMAL_STOP, PARKED, PRODUCTION, STARTUP
 from wtsim.model.scenario import Command, Fault
 from wtsim.session import simulate
 
@@ -21,7 +21,12 @@ def test_emergency_stop_sequence(controller, nrel5mw, tmp_path):
     res = simulate(nrel5mw, controller, "16", 90.0, tmp_path,
                    commands=(Command(at_s=60.0, command="emergency_stop"),))
     t = res.channel("Time")
-    assert _states(res) == [(pytest.approx(60.01), EMERGENCY)]
+    st = _states(res)
+    # the feathered rotor (BEM) is braked to standstill and parked within the run
+    assert st[0] == (pytest.approx(60.01), EMERGENCY) and [s for _, s in st] == [EMERGENCY, PARKED]
+    t_park = st[1][0]
+    assert 65.0 < t_park < 90.0
+    assert res.channel("GenSpeed")[t >= t_park][0] * np.pi / 30 < 1.0      # standstill: below 1 rad/s
     before = t < 60.0
     assert np.all(res.channel("SupState")[before] == PRODUCTION)
     # generator off at once: the torque command is 0 from the next step on, the
@@ -33,8 +38,8 @@ def test_emergency_stop_sequence(controller, nrel5mw, tmp_path):
     ramp = (t > 61.0) & (t < 68.0)
     assert np.polyfit(t[ramp], p[ramp], 1)[0] == pytest.approx(8.0, rel=1e-3)
     assert p[-1] == pytest.approx(90.0)
-    # the rotor slows down
-    assert res.channel("RotSpeed")[-1] < 0.6 * res.channel("RotSpeed")[before].mean()
+    # the rotor slows down to rest
+    assert res.channel("RotSpeed")[-1] < 0.01 * res.channel("RotSpeed")[before].mean()
 
 
 def test_normal_stop_keeps_generator_until_min_speed(nrel5mw, tmp_path):
@@ -69,9 +74,12 @@ def test_start_up_from_parked(nrel5mw, tmp_path):
     t = res.channel("Time")
     assert res.channel("HSSBrTq")[t < 5.0].min() == pytest.approx(28.1162)   # ServoDyn HSSBrTqF
     assert res.channel("HSSBrTq")[t > 6.0].max() == 0.0
-    # ends in region-2 power production near the OpenFAST 10 m/s operating point
-    assert res.channel("RotSpeed")[-1] == pytest.approx(11.18, rel=0.03)
+    # ends in region-2 power production near the OpenFAST 10 m/s operating point (11.18 rpm,
+    # 3206 kW); ROSCO's pitch integrator is still unwinding from the start-up (0.6 deg at
+    # 120 s, falling by ~0.05 deg per 20 s), where the steady 10 m/s run holds 11.33 rpm
+    assert res.channel("RotSpeed")[-1] == pytest.approx(11.18, rel=0.04)
     assert res.channel("GenPwr")[-1] == pytest.approx(3206, rel=0.07)
+    assert 0.3 < res.channel("BldPitch1")[-1] < 1.0
 
 
 @pytest.mark.slow

@@ -114,18 +114,26 @@ def test_brake_pump_failures_let_the_brake_pressures_fall(hot, nrel5mw, tmp_path
 
 def test_hss_brake_failure_parked_rotor_turns(nrel5mw, tmp_path):
     """Parked: the applied brake holds the rotor; from 10 s it cannot apply, gives no torque
-    although commanded, and the rotor turns up to its feathered idling speed."""
+    although commanded, and the rotor is free.  Feathered (90 deg) at 11.4 m/s the BEM's
+    rotor makes only a small negative torque (the inner, more twisted sections are
+    over-feathered), so the freed rotor creeps backwards until the drive train's losses
+    balance it."""
     kw = dict(wind="11.4", tmax=40.0, devices=True, initial_state="parked")
     ref = _run(nrel5mw, tmp_path / "ref", **kw)
     r = _run(nrel5mw, tmp_path / "f", [{"kind": "brake_failure", "at_s": 10.0, "device": "hss_brake"}], **kw)
     t = r.channel("Time")
     assert np.array_equal(r.data[t < 10.0], ref.data[t < 10.0])
     assert np.all(r.channel("SupState") == 0)                               # brake commanded throughout
-    assert ref.channel("HSSBrTq")[t >= 10.0].min() == pytest.approx(26.27, abs=0.01)   # kN m, holding
+    # kN m: the applied brake's pressure-limited torque once the rotor is at rest
+    assert np.abs(ref.channel("HSSBrTq")[t >= 15.0]).min() == pytest.approx(26.27, abs=0.01)
     assert np.all(r.channel("HSSBrTq")[t >= 10.0] == 0.0)
     assert np.all(r.channel("HSSBrOn")[t >= 10.0] == 0.0) and np.all(ref.channel("HSSBrOn")[t >= 2.0] == 1.0)
-    assert ref.channel("RotSpeed")[-1] < 0.1                                # rpm: held
-    assert r.channel("RotSpeed")[-1] == pytest.approx(4.61, abs=0.05)       # rpm: turning
+    assert np.abs(ref.channel("RotSpeed")[t >= 15.0]).max() < 0.01             # rpm: held
+    aero = r.channel("RtAeroMxh")[t >= 30.0].mean()
+    assert -20.0 < aero < -2.0                                              # kN m, parked and feathered
+    spd = r.channel("RotSpeed")
+    assert spd[-1] < -0.02                                                  # rpm: turning backwards
+    assert abs(spd[-1] - spd[t >= 30.0][0]) < 0.05 * abs(spd[-1])            # at its creeping speed
 
 
 def test_yaw_motor_and_yaw_brake_failures(nrel5mw, tmp_path):

@@ -12,14 +12,17 @@ The blade torsion is locked as in the deck's ElastoDyn (``blade_torsion: elastod
 Known gaps, kept as strict expected failures (an improvement makes them fail, so the
 list stays true):
 
-* below rated (8 m/s; 11.4 m/s with ROSCO's peak shaving) wtsim's BEM converts more
-  power than OpenFAST: at 8 m/s +8.8 % power and +2.9 % rotor speed, i.e. the power
-  coefficient at TSR 7.4 is 0.486 here and 0.449 in OpenFAST.  wtsim's BEM reproduces
-  CCBlade (the cp-table test) and HAWC2's operating data (aero power 4924 kW at
-  11 m/s, 12.1 rpm: C_P = 0.484, ../shared/reference/nrel5mw.md); the reference runs
-  use AeroDyn's unsteady airfoil model UA_Mod = 3, reported to move OpenFAST away from
-  other solvers (IEA-22-280-RWT issue #99).  The rotor-speed, power, thrust and (at
-  8 m/s) tower-top deflection checks below rated therefore fail;
+* below rated wtsim converts a little more power than OpenFAST: at 8 m/s +3.0 % power and
+  +1.1 % rotor speed, at 11.4 m/s (ROSCO's peak shaving) +3.0 % power.  The BEM's unsteady
+  airfoil model (AeroDyn UA_Mod 3's output equations, as in the reference runs) took the
+  gap from +8.8 % / +2.9 %: in a steady state it caps the normal force of the DU sections
+  at C_nalpha/beta (alpha - alpha0), C_P at TSR 7.4 going from 0.486 (quasi-steady, as
+  CCBlade and HAWC2) to 0.461 (OpenFAST 0.449).  About 1 % of the rest is discretisation
+  (AeroDyn's 17 nodes with trapezoidal weights give C_P 0.456 with the same BEM);
+* at 20 m/s the tip deflection OoPDefl1 is 18 % above ElastoDyn's while the root moment
+  is within 4 %: the deflection per root moment grows with pitch faster than in
+  ElastoDyn (16 m/s +10 %), possibly the lumped blade's flap/edge coupling under pitch
+  against ElastoDyn's two flap modes and one edge mode (not confirmed);
 * the tower's own aerodynamic drag (AeroDyn ``TwrAero``, on in the reference) is in the
   plant (:mod:`wtsim.dynamics.aero.tower_drag`); without it TwrBsMyt fell short by 7 % at
   16 m/s and 12.5 % at 20 m/s.
@@ -37,10 +40,9 @@ WINDS = (8.0, 11.4, 16.0, 20.0)
 CHECKS = {"RotSpeed": ("rel", 0.01), "GenPwr": ("rel", 0.02), "BldPitch1": ("abs", 0.5),
           "RotThrust": ("rel", 0.03), "TTDspFA": ("rel", 0.10), "OoPDefl1": ("rel", 0.10),
           "TwrBsMyt": ("rel", 0.10), "RootMyc1": ("rel", 0.10)}
-REGION2 = "below-rated BEM power coefficient above OpenFAST's (UA_Mod 3), see module docstring"
-KNOWN = {(8.0, "RotSpeed"): REGION2, (8.0, "GenPwr"): REGION2, (8.0, "RotThrust"): REGION2,
-         (8.0, "TTDspFA"): REGION2, (11.4, "GenPwr"): REGION2, (11.4, "BldPitch1"): REGION2,
-         (16.0, "BldPitch1"): "pitch 0.51 deg above OpenFAST (the BEM's higher C_P, less at high pitch)"}
+REGION2 = "below-rated power above OpenFAST's (BEM C_P 0.461 vs 0.449 at TSR 7.4), see module docstring"
+KNOWN = {(8.0, "RotSpeed"): REGION2, (8.0, "GenPwr"): REGION2, (11.4, "GenPwr"): REGION2,
+         (20.0, "OoPDefl1"): "tip deflection per root moment above ElastoDyn's at high pitch, see module docstring"}
 
 
 @pytest.fixture(scope="module")
@@ -95,10 +97,9 @@ def test_flexible_plant_has_the_structural_channels(flexible_runs):
 @pytest.mark.slow
 def test_flexible_step_response_vs_openfast(nrel5mw, tmp_path):
     """Wind steps 10 -> 12 -> 14 -> 16 m/s: means of RotSpeed / GenPwr over the last 10 s of
-    each step within 2 % / 3 %, peak rotor speed and peak thrust within 5 %.  The 10 and
-    12 m/s levels lie below rated or at ROSCO's peak shaving, where the known region-2 gap
-    (module docstring) exceeds the tolerance: checked at 14 and 16 m/s, the 10/12 m/s gap
-    is asserted to stay what it is (power between +3 % and +12 %)."""
+    each step within 2 % / 3 %, peak rotor speed and peak thrust within 5 %.  At the 10 m/s
+    level (region 2) the known gap (module docstring) puts the power outside: there the
+    rotor speed is checked and the power asserted to stay what it is (+3 % .. +7 %)."""
     ref = np.genfromtxt(reference_file("openfast_nrel5mw_rosco_step_10-16.csv"), delimiter=",", names=True)
     res = simulate(nrel5mw, "rosco", str(reference_file("step_10-12-14-16_50s.wnd")), 200.0, tmp_path,
                    structure="linear")
@@ -108,14 +109,14 @@ def test_flexible_step_response_vs_openfast(nrel5mw, tmp_path):
     def mean(y, tt, a):
         return y[(tt >= a) & (tt < a + 10)].mean()
 
-    for k, a in enumerate((40, 90, 140, 190)):
+    for a in (40, 90, 140, 190):
         sp, spr = mean(res.channel("RotSpeed"), t, a), mean(ref["RotSpeed_rpm"], tr, a)
         pw, pwr = mean(res.channel("GenPwr"), t, a), mean(ref["GenPwr_kW"], tr, a)
-        if k >= 2:
-            assert sp == pytest.approx(spr, rel=0.02), (a, sp, spr)
+        assert sp == pytest.approx(spr, rel=0.02), (a, sp, spr)
+        if a > 40:
             assert pw == pytest.approx(pwr, rel=0.03), (a, pw, pwr)
         else:
-            assert 0.03 < pw / pwr - 1 < 0.12, (a, pw, pwr)
+            assert 0.03 < pw / pwr - 1 < 0.07, (a, pw, pwr)
     after = t > 50
     assert res.channel("RotSpeed")[after].max() == pytest.approx(ref["RotSpeed_rpm"][tr > 50].max(), rel=0.05)
     assert res.channel("RotThrust")[after].max() == pytest.approx(ref["RotThrust_kN"][tr > 50].max(), rel=0.05)

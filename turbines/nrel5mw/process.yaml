@@ -9,7 +9,7 @@ simulation:
   step_s: 0.01                     # 100 Hz mechanics / aerodynamics
 
 aero:                              # report 4.2
-  model: rotor_effective           # rotor_effective (Cp table, reduced) | bem
+  model: bem                       # bem (report 4.2) | rotor_effective (Cp table, reduced)
   n_elements: 14
   dynamic_inflow: true
   oblique_model: schepers

@@ -266,6 +266,7 @@ def _aero(turbine, model, wind_block, op, th0, flexible: bool = False) -> Block:
     return cls.from_turbine(turbine, n_elements=spec.n_elements, initial_wind=op.wind_m_s,
                             initial_rotor_speed=op.rotor_speed_rad_s, initial_pitch=th0,
                             dynamic_inflow=spec.dynamic_inflow, oblique_model=spec.oblique_model,
+                            unsteady_airfoil=spec.unsteady_airfoil_flag(),
                             initial_yaw_error=yaw0, nacelle_yaw_input=True,
                             connect={"yaw_error_rad": "wind.wind_direction_rad"})
 

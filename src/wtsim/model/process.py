@@ -84,11 +84,18 @@ class RoscoSpec(Strict):
 
 class AeroSpec(Strict):
     model: Literal["rotor_effective", "bem"] = Field(
-        "rotor_effective", description="rotor_effective: Cp/Ct/Cq table (reduced); bem: blade-element "
-        "momentum with dynamic inflow (report 4.2)")
+        "bem", description="bem: blade-element momentum with dynamic inflow and unsteady airfoils "
+        "(report 4.2); rotor_effective: Cp/Ct/Cq table (reduced, fast)")
     n_elements: int = Field(14, ge=4, le=60, description="blade elements (flange + N-1 lumped) [-]")
     dynamic_inflow: bool = Field(True, description="ECN differential-equation dynamic inflow (eq. 4.28)")
     oblique_model: Literal["glauert", "schepers"] = Field("schepers", description="skewed-wake induction variation")
+    unsteady_airfoil: Literal["deck", "on", "off"] = Field(
+        "deck", description="unsteady airfoil model on the BEM element loads (reduced Beddoes-Leishman with "
+        "AeroDyn UA_Mod 3's output equations): deck follows the AeroDyn file's UA_Mod")
+
+    def unsteady_airfoil_flag(self) -> bool | None:
+        """True / False, or None: as the deck says (the BEM factory's ``unsteady_airfoil``)."""
+        return {"deck": None, "on": True, "off": False}[self.unsteady_airfoil]
 
 
 class StructureSpec(Strict):

@@ -15,7 +15,10 @@ simulation blocks of the process simulator). It declares, once, at class level:
   vector (built once by :meth:`Block.pack_params`).  ``update_kernel`` advances
   ``x`` in place from t to t + dt with the inputs held (zero-order hold); a block
   with continuous dynamics integrates them itself with a fixed-step scheme chosen
-  for it (RK4, exact discretisation, ...).
+  for it (RK4, exact discretisation, ...).  A block with ``update_reads_outputs``
+  gets its own outputs of the same instant as a sixth argument,
+  ``update_kernel(t, dt, x, u, p, y)``, so that the update need not recompute what
+  the output kernel already evaluated at (t, x, u) (the BEM's rotor evaluation).
 
 A block instance is immutable: its state lives in the scheduler's
 :class:`~wtsim.sim.store.StateStore`, so snapshot, reset and checkpoint are array
@@ -75,6 +78,7 @@ class Block:
     Params: ClassVar[type[Params]] = Params
     python_update: ClassVar[bool] = False
     request_state: ClassVar[str | None] = None
+    update_reads_outputs: ClassVar[bool] = False
 
     # numba dispatchers (module-level @njit functions), set by subclasses
     output_kernel: ClassVar[Any] = None

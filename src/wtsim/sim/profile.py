@@ -55,7 +55,8 @@ def block_costs_us(diagram, n: int = 2000) -> dict[str, float]:
         per_step = cost if not b.feedthrough else cost / b.rate
         if b.update_kernel is not None and b.n_states():
             xc = x.copy()
-            cu = max(0.0, _time(type(b).update_kernel, (0.0, d.dt * b.rate, xc, u, p), n)
+            args = (0.0, d.dt * b.rate, xc, u, p) + ((y.copy(),) if b.update_reads_outputs else ())
+            cu = max(0.0, _time(type(b).update_kernel, args, n)
                      - _time(_empty_upd, (0.0, d.dt * b.rate, xc, u, p), n))
             per_step += cu / b.rate
         out[b.name] = 1e6 * per_step

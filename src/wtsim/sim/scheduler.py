@@ -240,8 +240,13 @@ class Diagram:
             if b.inputs:
                 upd_lines.append(f"        for j in range({i0}, {i1}):")
                 upd_lines.append("            us[j] = sig[ix[j]]")
-            upd_lines.append(f"        {alias(b.update_kernel)}(t, dt * {b.rate}, xs[{x0}:{x1}], "
-                             f"us[{i0}:{i1}], ps[{p0}:{p1}])")
+            if b.update_reads_outputs:
+                y0 = self.out_start[b.name]
+                upd_lines.append(f"        {alias(b.update_kernel)}(t, dt * {b.rate}, xs[{x0}:{x1}], "
+                                 f"us[{i0}:{i1}], ps[{p0}:{p1}], sig[{y0}:{y0 + b.n_outputs()}])")
+            else:
+                upd_lines.append(f"        {alias(b.update_kernel)}(t, dt * {b.rate}, xs[{x0}:{x1}], "
+                                 f"us[{i0}:{i1}], ps[{p0}:{p1}])")
             if b.request_state is not None:
                 ri = x0 + self.state_offset(b, b.request_state)
                 upd_lines.append(f"        if xs[{ri}] != 0.0:")

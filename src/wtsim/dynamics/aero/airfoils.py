@@ -167,6 +167,52 @@ def polars_from_af_data(af_data, names=None, reynolds: float | None = None) -> l
     return out
 
 
+UA_ROWS = ("alpha0_rad", "cn_alpha_per_rad", "cd0", "eta_e", "t_f0", "t_p", "a1", "a2", "b1", "b2")
+"""Unsteady-airfoil coefficients per airfoil / element, in this row order (AeroDyn
+airfoil-file names: alpha0, C_nalpha, Cd0, eta_e, T_f0, T_p, A1, A2, b1, b2)."""
+UA_DEFAULTS = {"T_f0": 3.0, "T_p": 1.7, "A1": 0.3, "A2": 0.7, "b1": 0.14, "b2": 0.53}
+"""AeroDyn's values for "Default" entries (AirfoilInfo.f90, CalculateUACoeffs)."""
+
+
+def ua_coefficients_from_af_data(af_data, flookup: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """Unsteady-airfoil coefficients of each airfoil file (openfast_io ``af_data``):
+    ((n_af, 10) array in :data:`UA_ROWS` order, (n_af,) enabled flags).
+
+    An airfoil takes part when its table includes UA data and has a lift slope
+    (C_nalpha > 0; the NREL 5-MW cylinders have 0 and stay quasi-steady, as in
+    AeroDyn where their unsteady output equals the static one).  ``flookup``: eta_e
+    is set to 1 as AeroDyn does with FLookup = True.  alpha0 and C_nalpha must be
+    numbers ("Default", i.e. fitted from the polar, is not supported: an error)."""
+    rows, on = [], []
+    for i, tables in enumerate(af_data):
+        tabs = tables if isinstance(tables, (list, tuple)) else [tables]
+        tab = tabs[len(tabs) // 2] if len(tabs) > 1 else tabs[0]
+        incl = tab.get("InclUAdata", False)
+        incl = incl if isinstance(incl, bool) else str(incl).strip('"').lower().startswith("t")
+
+        def num(key, default=None):
+            v = tab.get(key, default)
+            if isinstance(v, str):
+                if v.strip('"').lower() == "default" and key in UA_DEFAULTS:
+                    return UA_DEFAULTS[key]
+                try:
+                    return float(v.strip('"'))
+                except ValueError:
+                    raise ValueError(f"airfoil {i + 1}: UA coefficient {key} = {v!r} is not a number") from None
+            return float(v) if v is not None else float(UA_DEFAULTS.get(key, 0.0))
+
+        if not incl:
+            rows.append(np.zeros(len(UA_ROWS)))
+            on.append(False)
+            continue
+        cna = num("C_nalpha")
+        eta = 1.0 if flookup else num("eta_e")
+        rows.append(np.array([np.radians(num("alpha0")), cna, num("Cd0"), eta, num("T_f0"), num("T_p"),
+                              num("A1"), num("A2"), num("b1"), num("b2")]))
+        on.append(cna > 0.0)
+    return np.array(rows, dtype=float), np.array(on, dtype=bool)
+
+
 def _periodic_extend(alpha, values):
     """Tabulated points repeated at -2pi and +2pi, duplicates at +-180 deg removed."""
     a = np.asarray(alpha, float)
@@ -249,8 +295,26 @@ def section_properties(station_span_m, station_chord_m, station_twist_rad, stati
     e = np.asarray(element_span_m, float)
     chord = np.interp(e, sp, ch)
     twist = np.interp(e, sp, tw)
-    j = np.clip(np.searchsorted(sp, e, side="right") - 1, 0, sp.size - 2)
-    w = np.clip((e - sp[j]) / (sp[j + 1] - sp[j]), 0.0, 1.0)[:, None]
-    a0, a1 = af[j], af[j + 1]
+    a0, a1, w = station_blend(sp, af, e)
     blend = [(1.0 - w) * t[a0] + w * t[a1] for t in (table.cl, table.cd, table.cm)]
     return chord, twist, blend[0], blend[1], blend[2]
+
+
+def station_blend(station_span_m, station_af_index, element_span_m):
+    """(airfoil index below, airfoil index above, weight (n, 1)) of each element between
+    its two neighbouring stations, as :func:`section_properties` blends them."""
+    sp = np.asarray(station_span_m, float)
+    af = np.asarray(station_af_index, int)
+    e = np.asarray(element_span_m, float)
+    j = np.clip(np.searchsorted(sp, e, side="right") - 1, 0, sp.size - 2)
+    w = np.clip((e - sp[j]) / (sp[j + 1] - sp[j]), 0.0, 1.0)[:, None]
+    return af[j], af[j + 1], w
+
+
+def section_ua(station_span_m, station_af_index, ua_rows, ua_on, element_span_m):
+    """Unsteady-airfoil coefficients at the elements ((10, n) in :data:`UA_ROWS` order,
+    enabled flags (n,)): blended with the polars' weights; an element takes part only
+    when both neighbouring airfoils do."""
+    a0, a1, w = station_blend(station_span_m, station_af_index, element_span_m)
+    ua = (1.0 - w) * ua_rows[a0] + w * ua_rows[a1]
+    return np.ascontiguousarray(ua.T), ua_on[a0] & ua_on[a1]

@@ -157,6 +157,43 @@ The report does not list the PHATAS f_skew coefficients of 5.76b: c1, psi1, c2,
 psi2 are parameters (defaults c1 = 15 pi/48, the Glauert amplitude at 2/3 R,
 psi1 = c2 = psi2 = 0).
 
+Unsteady airfoil aerodynamics (``P_UA``; the report's eq. 4.35 takes static polars, the
+deck's AeroDyn runs UA_Mod = 3): a reduced Beddoes-Leishman model with the output
+equations of AeroDyn's UA_Mod 3 (Minnema/Pierce, FLookup = True), per blade element five
+first-order lags, each advanced exactly over the step with the angle of attack alpha and
+the relative speed W held (T_u = c/(2W), beta = sqrt(1 - M^2), M = W / speed of sound):
+
+    z_1, z_2 -> A_1 (alpha - alpha0), A_2 (alpha - alpha0)   time constants T_u/(b_1 beta^2), T_u/(b_2 beta^2)
+    alpha_e = z_1 + z_2 + (1 - A_1 - A_2)(alpha - alpha0)     (the Kelvin chain: Wagner's function)
+    C_n' -> C_nalpha/beta alpha_e                            time constant T_p T_u (leading-edge pressure lag)
+    f'', f''_c -> f(alpha_f), f_c(alpha_f), alpha_f = C_n' beta/C_nalpha + alpha0   time constant T_f0 T_u
+
+with the separation points looked up from the static polar (AeroDyn Get_f_from_Lookup,
+Get_f_c_from_Lookup):
+
+    f   = min(1, (2 sqrt(C_n,st / (C_nalpha/beta (alpha - alpha0))) - 1)^2),  C_n,st = C_l cos a + (C_d - C_d0) sin a
+    f_c = min(1.44, (C_c,st / (eta_e C_nalpha/beta (alpha - alpha0) tan alpha) + 0.2)^2),  C_c,st = C_l sin a - (C_d - C_d0) cos a
+
+and the outputs (UA_CalcOutput)
+
+    C_n = C_nalpha/beta alpha_e f'' + C_n,fs(alpha_e + alpha0) (1 - f''),   C_n,fs = (C_n,st - C_nalpha/beta (a - a0) f)/(1 - f)
+    C_c = eta_e C_nalpha/beta alpha_e tan(alpha_e + alpha0) (sqrt(f''_c) - 0.2)
+    C_l = C_n cos alpha + C_c sin alpha,   C_d = C_n sin alpha - C_c cos alpha + C_d0
+
+In a steady state this returns the static polar wherever the separation points are not
+clipped; where the static normal force exceeds the potential one C_nalpha/beta (alpha -
+alpha0) (f clipped to 1: the NREL 5-MW's DU21/DU25/DU35 files give C_nalpha 5-15 % below
+the polars' own slope) the normal force is the potential one, 5-15 % below the table at
+3-8 deg: the NREL 5-MW rotor's C_P at TSR 7.4 falls from 0.486 to 0.461 (OpenFAST:
+0.449).  Reduced with respect to AeroDyn: no impulsive (non-circulatory) loads, no
+leading-edge vortex shedding (C_n,v), the pitching moment stays the static one, no
+filtering of alpha.  As in AeroDyn the induction is solved on the static polar and the
+unsteady coefficients act on the element loads only (``BEMT_CalcOutput``); the model is
+blended to the static polar between |alpha| = UACutout - 5 deg and UACutout (45 deg) and
+off below a relative speed of 1 m/s; elements whose two neighbouring airfoils have no UA
+data or no lift slope (the cylinders) stay quasi-steady.  The coefficients of an element
+are blended between its neighbouring stations' airfoils with the polars' weights.
+
 Rotor totals: thrust T = sum f_n cos(beta) ds along the shaft, torque
 Q = sum f_l r ds, power P = Q Omega; blade root moments about the root
 (hub radius on the coned pitch axis), aerodynamic part only, in OpenFAST's coned
@@ -166,7 +203,9 @@ downwind bending), RootMxc = sum f_l (s - R_hub) ds (in plane, positive for a
 driving lead force).
 
 References: Ning, A simple solution method for the BEM equations with guaranteed
-convergence, Wind Energy 17 (2014); NREL CCBlade (``ccblade.py``, ``bem.f90``);
+convergence, Wind Energy 17 (2014); Leishman & Beddoes, A semi-empirical model for
+dynamic stall, J. Am. Helicopter Soc. 34 (1989); OpenFAST AeroDyn ``UnsteadyAero.f90``
+and Damiani & Hayman, The Unsteady Aerodynamics Module for FAST 8, NREL/TP-5000-66347 (2019); NREL CCBlade (``ccblade.py``, ``bem.f90``);
 OpenFAST AeroDyn 15 (``BEMTUncoupled.f90``: Buhl correction, tip/hub loss,
 skewed-wake correction); Buhl, A new empirical relationship between thrust
 coefficient and induction factor for the turbulent windmill state, NREL/TP-500-36834
@@ -192,6 +231,10 @@ P_SPEC = 25          # 7 values: the angle-of-attack grid
 P_SKEWMOM = 32       # 1: in-plane wind in the transport speed (report eq. 4.29), 0: axial only
 P_ELASTIC = 33       # 1: element structural speeds and setting angles are inputs (BEMAeroElastic)
 P_NACYAW = 34        # 1: the nacelle yaw angle is the last input (rotor yaw error = wind direction - yaw)
+P_UA = 35            # 1: unsteady airfoil aerodynamics (Beddoes-Leishman, reduced; see the module notes)
+P_SOUND = 36         # speed of sound [m/s] (Mach number of the unsteady airfoil model)
+P_UACUT = 37         # |alpha| [rad] above which the airfoil is quasi-steady (AeroDyn UACutout)
+P_UAUMIN = 38        # relative speed [m/s] below which the airfoil is quasi-steady
 HEADER = 40
 # arrays after the header, each of length N: s, r, ds, chord, twist, fa, sigma, span
 A_S, A_R, A_DS, A_CHORD, A_TWIST, A_FA, A_SIGMA, A_SPAN = range(8)
@@ -201,6 +244,17 @@ N_ARRAYS = 8
 Y_TORQUE, Y_THRUST, Y_POWER, Y_TSR, Y_CP, Y_CT, Y_ABNORMAL = range(7)
 Y_SCALARS = 7
 N_ELEM_OUT = 8       # fn, fl, m, aoa, a, cl, cd, flag
+
+# unsteady airfoil: coefficient rows after the polars (each N), airfoils.UA_ROWS order + enabled
+U_A0, U_CNA, U_CD0, U_ETA, U_TF0, U_TP, U_A1, U_A2, U_B1, U_B2, U_ON = range(11)
+N_UA_ROWS = 11
+# ... and its states after the N induction states, each 3N (blade-major): two Kelvin-chain
+# lags of the angle of attack, the lagged normal coefficient C_n', the separation points f'', f''_c
+S_Z1, S_Z2, S_CNP, S_FF, S_FC = range(5)
+N_UA_STATES = 5
+UA_BLEND = np.radians(5.0)     # blend to quasi-steady over [UACutout - 5 deg, UACutout]
+FC_LIMIT = 1.44                # (1 + 0.2)^2, AeroDyn Get_f_c_from_Lookup
+WORK_ROWS = 15                 # work array: 9 N annulus sums + alpha and W per blade element (6 N)
 
 OBL_NONE, OBL_GLAUERT, OBL_SCHEPERS = 0, 1, 2
 GLAUERT_K = 15.0 * np.pi / 32.0
@@ -503,6 +557,176 @@ def element_loads(Un, Ul, chord, theta, rho, cl_row, cd_row, cm_row, spec):
     return fn, fl, m, alpha, cl, cd, W, dfn
 
 
+# ------------------------------------------------------------ unsteady airfoil
+@njit(cache=True, inline="always")
+def _ua_f(alpha, cnab, a0, cd0, p, ocl, ocd, ocm, spec):
+    """Separation point f and fully separated C_n at alpha from the static polar (AeroDyn
+    Get_f_from_Lookup, UA_Mod 3): C_n = C_l cos a + (C_d - C_d0) sin a,
+    f = (2 sqrt(C_n / (C_nalpha/beta (a - a0))) - 1)^2 clipped to [0, 1]."""
+    cl, cd, cm, dcl, dcd = _lookup_flat(alpha, p, ocl, ocd, ocm, spec)
+    cn = cl * math.cos(alpha) + (cd - cd0) * math.sin(alpha)
+    den = cnab * (alpha - a0)
+    tmp = 0.0
+    if abs(den) > 1e-9 and cn != 0.0:
+        tmp = cn / den
+        if tmp < 0.0:
+            tmp = 0.0
+    r = 2.0 * math.sqrt(tmp) - 1.0
+    f = r * r
+    if f > 1.0:
+        f = 1.0
+    cnfs = 0.0
+    if f < 1.0 - 1e-9:
+        cnfs = (cn - den * f) / (1.0 - f)
+    return f, cnfs
+
+
+@njit(cache=True, inline="always")
+def _ua_f_fc(alpha, cnab, a0, cd0, eta, p, ocl, ocd, ocm, spec):
+    """(f, f_c) at alpha from one polar lookup: f as :func:`_ua_f`; the chordwise separation
+    point as AeroDyn Get_f_c_from_Lookup: C_c = C_l sin a - (C_d - C_d0) cos a,
+    f_c = min(1.44, (C_c/(eta C_nalpha/beta (a - a0) tan a) + 0.2)^2)."""
+    cl, cd, cm, dcl, dcd = _lookup_flat(alpha, p, ocl, ocd, ocm, spec)
+    ca = math.cos(alpha)
+    sa = math.sin(alpha)
+    cn = cl * ca + (cd - cd0) * sa
+    da = alpha - a0
+    den = cnab * da
+    tmp = 0.0
+    if abs(den) > 1e-9 and cn != 0.0:
+        tmp = cn / den
+        if tmp < 0.0:
+            tmp = 0.0
+    r = 2.0 * math.sqrt(tmp) - 1.0
+    f = r * r
+    if f > 1.0:
+        f = 1.0
+    denc = eta * den * sa / ca
+    if abs(alpha) < 1e-6 or abs(da) < 1e-6 or abs(denc) < 1e-12:
+        return f, FC_LIMIT
+    rc = (cl * sa - (cd - cd0) * ca) / denc + 0.2
+    fc = rc * rc
+    return f, (fc if fc < FC_LIMIT else FC_LIMIT)
+
+
+@njit(cache=True, inline="always")
+def _ua_weight(alpha, W, p):
+    """1: unsteady airfoil output, 0: static polar (large |alpha| or little flow), linear between."""
+    if W < p[P_UAUMIN]:
+        return 0.0
+    cut = p[P_UACUT]
+    aa = abs(alpha)
+    if aa <= cut - UA_BLEND:
+        return 1.0
+    if aa >= cut:
+        return 0.0
+    return (cut - aa) / UA_BLEND
+
+
+@njit(cache=True, inline="always")
+def _ua_beta(W, p):
+    M = W / p[P_SOUND]
+    if M > 0.95:
+        M = 0.95
+    return math.sqrt(1.0 - M * M)
+
+
+@njit(cache=True, inline="always")
+def _ua_output(alpha, W, xs, j, n3, ou, N, k, p, ocl, ocd, ocm, spec):
+    """(C_l, C_d) of the unsteady airfoil model at element (state index j) for the angle of
+    attack alpha and relative speed W (UA_Mod 3 output equations, see the module notes)."""
+    a0 = p[ou + U_A0 * N + k]
+    cd0 = p[ou + U_CD0 * N + k]
+    eta = p[ou + U_ETA * N + k]
+    A1 = p[ou + U_A1 * N + k]
+    A2 = p[ou + U_A2 * N + k]
+    cnab = p[ou + U_CNA * N + k] / _ua_beta(W, p)
+    ae = xs[S_Z1 * n3 + j] + xs[S_Z2 * n3 + j] + (1.0 - A1 - A2) * (alpha - a0)
+    ff = xs[S_FF * n3 + j]
+    ffc = xs[S_FC * n3 + j]
+    cncirc = cnab * ae
+    f_e, cnfs = _ua_f(ae + a0, cnab, a0, cd0, p, ocl, ocd, ocm, spec)
+    cn = cncirc * ff + cnfs * (1.0 - ff)
+    cc = eta * cncirc * math.tan(ae + a0) * (math.sqrt(ffc if ffc > 0.0 else 0.0) - 0.2)
+    ca = math.cos(alpha)
+    sa = math.sin(alpha)
+    return cn * ca + cc * sa, cn * sa - cc * ca + cd0
+
+
+@njit(cache=True, inline="always")
+def _ua_clamp(alpha, p):
+    cut = p[P_UACUT]
+    if alpha > cut:
+        return cut
+    if alpha < -cut:
+        return -cut
+    return alpha
+
+
+@njit(cache=True, fastmath={"arcp", "contract", "afn"})
+def ua_advance(x, work, p, dt):
+    """Advance the unsteady-airfoil states by dt with the angle of attack and relative
+    speed of each element held (stored in ``work`` by :func:`_rotor_eval`); each state is
+    a first-order lag, advanced exactly: z <- z_ss + (z - z_ss) exp(-dt/tau).
+    ``dt`` < 0: set every state to its steady value (the initial state)."""
+    N = int(p[P_N])
+    G = int(p[P_NGRID])
+    spec = p[P_SPEC:P_SPEC + 7]
+    oc = HEADER + N_ARRAYS * N
+    ou = oc + 3 * N * G
+    n3 = 3 * N
+    xs = x[N:]
+    for X in range(3):
+        for k in range(N):
+            j = X * N + k
+            if p[ou + U_ON * N + k] < 0.5:
+                continue
+            alpha = _ua_clamp(work[9 * N + j], p)
+            W = work[12 * N + j]
+            ocl = oc + k * G
+            ocd = ocl + N * G
+            ocm = ocd + N * G
+            a0 = p[ou + U_A0 * N + k]
+            cd0 = p[ou + U_CD0 * N + k]
+            eta = p[ou + U_ETA * N + k]
+            A1 = p[ou + U_A1 * N + k]
+            A2 = p[ou + U_A2 * N + k]
+            beta = _ua_beta(W, p)
+            cnab = p[ou + U_CNA * N + k] / beta
+            ar = alpha - a0
+            if dt < 0.0:
+                xs[S_Z1 * n3 + j] = A1 * ar
+                xs[S_Z2 * n3 + j] = A2 * ar
+                xs[S_CNP * n3 + j] = cnab * ar
+                f, fc = _ua_f_fc(alpha, cnab, a0, cd0, eta, p, ocl, ocd, ocm, spec)
+                xs[S_FF * n3 + j] = f
+                xs[S_FC * n3 + j] = fc
+                continue
+            Wc = W if W > 1e-3 else 1e-3
+            Tu = 0.5 * p[HEADER + A_CHORD * N + k] / Wc
+            if Tu < 0.001:
+                Tu = 0.001
+            elif Tu > 50.0:
+                Tu = 50.0
+            s_ = dt / Tu                                   # ds, semichords travelled
+            b2 = beta * beta
+            e1 = math.exp(-s_ * p[ou + U_B1 * N + k] * b2)
+            e2 = math.exp(-s_ * p[ou + U_B2 * N + k] * b2)
+            z1 = A1 * ar + (xs[S_Z1 * n3 + j] - A1 * ar) * e1
+            z2 = A2 * ar + (xs[S_Z2 * n3 + j] - A2 * ar) * e2
+            xs[S_Z1 * n3 + j] = z1
+            xs[S_Z2 * n3 + j] = z2
+            cnpot = cnab * (z1 + z2 + (1.0 - A1 - A2) * ar)
+            ep = math.exp(-s_ / p[ou + U_TP * N + k])
+            cnp = cnpot + (xs[S_CNP * n3 + j] - cnpot) * ep
+            xs[S_CNP * n3 + j] = cnp
+            af = _ua_clamp(cnp / cnab + a0, p)
+            fp, fcp = _ua_f_fc(af, cnab, a0, cd0, eta, p, ocl, ocd, ocm, spec)
+            ef = math.exp(-s_ / p[ou + U_TF0 * N + k])
+            xs[S_FF * n3 + j] = fp + (xs[S_FF * n3 + j] - fp) * ef
+            xs[S_FC * n3 + j] = fcp + (xs[S_FC * n3 + j] - fcp) * ef
+
+
 # ------------------------------------------------------------ rotor evaluation
 @njit(cache=True, inline="always")
 def _lookup_flat(alpha, p, ocl, ocd, ocm, spec):
@@ -559,6 +783,9 @@ def _rotor_eval(xind, u, p, y, write_y, work):
     o_sp = o + A_SPAN * N
     oc = o + N_ARRAYS * N
     NG = N * G
+    ou = oc + 3 * NG
+    ua = p[P_UA] > 0.5 and xind.shape[0] >= (1 + 3 * N_UA_STATES) * N
+    xua = xind[N:]
 
     # ---- inputs
     if p[P_WINDMODE] > 0.5:
@@ -624,7 +851,7 @@ def _rotor_eval(xind, u, p, y, write_y, work):
         ps2 = p[P_PSI2]
 
     for j in range(9 * N):
-        work[j] = 0.0
+        work[j] = 0.0     # annulus sums (alpha, W per element follow, always written)
     T = 0.0
     Q = 0.0
     n_abn = 0.0
@@ -744,19 +971,33 @@ def _rotor_eval(xind, u, p, y, write_y, work):
                 alpha = math.atan2(Un, Ul) - theta
             cl, cd, cm, dcl, dcd = _lookup_flat(alpha, p, ocl, ocd, ocm, spec)
             hq = 0.5 * rho * chord
+            j3 = X * N + k
+            aw = alpha
+            if aw < -np.pi or aw >= np.pi:
+                aw = (aw + np.pi) % (2.0 * np.pi) - np.pi
+            work[9 * N + j3] = aw
+            work[12 * N + j3] = W
+            cls = cl                                  # static polar: the induction's loads (AeroDyn)
+            cds = cd
+            if ua and write_y and p[ou + U_ON * N + k] > 0.5:    # (the update needs the static loads only)
+                wua = _ua_weight(aw, W, p)
+                if wua > 0.0:
+                    clu, cdu = _ua_output(aw, W, xua, j3, n3, ou, N, k, p, ocl, ocd, ocm, spec)
+                    cl = cl + wua * (clu - cl)
+                    cd = cd + wua * (cdu - cd)
             fn = hq * W * (cl * Ul + cd * Un)
             fl = hq * W * (cl * Un - cd * Ul)
             if dyn:
                 # annulus sums for the induction ODE (drag in the momentum balance as ai_drag)
                 if W > 1e-9:
                     dal = Ul / W2
-                    dfn = hq * ((Un / W) * (cl * Ul + cd * Un) + W * (dcl * dal * Ul + dcd * dal * Un + cd))
+                    dfn = hq * ((Un / W) * (cls * Ul + cds * Un) + W * (dcl * dal * Ul + dcd * dal * Un + cds))
                 else:
                     dfn = 0.0
                 if ai_drag:
-                    work[k] += fn
+                    work[k] += hq * W * (cls * Ul + cds * Un)
                 else:
-                    work[k] += hq * W * cl * Ul
+                    work[k] += hq * W * cls * Ul
                 work[N + k] += -dfn * (1.0 + K)
                 work[2 * N + k] += F
                 du = Vx - xind[k]
@@ -843,21 +1084,33 @@ def _annulus_rates(x, work, p, k):
     return (S - Gm) / tau, (dS - dG) / tau
 
 
+@njit(cache=True, inline="always")
+def work_offset(N):
+    """Start of the ``bem_work`` output (the rotor evaluation kept for the update)."""
+    return Y_SCALARS + N_ELEM_OUT * 3 * N + 6
+
+
 @njit(cache=True)
 def bem_output(t, x, u, y, p):
-    """Block output kernel: element loads and rotor totals at the current induction state."""
+    """Block output kernel: element loads and rotor totals at the current state; the
+    rotor evaluation's annulus sums and element angles/speeds go to the ``bem_work``
+    output, which :func:`bem_update` reads (one rotor evaluation per step)."""
     N = int(p[P_N])
-    work = np.empty(9 * N)
-    _rotor_eval(x, u, p, y, N >= 0, work)      # a run-time bool: one compiled specialisation
+    o = work_offset(N)
+    _rotor_eval(x, u, p, y, N >= 0, y[o:o + WORK_ROWS * N])   # run-time bool: one specialisation
 
 
 @njit(cache=True)
-def bem_update(t, dt, x, u, p):
+def bem_update(t, dt, x, u, p, y):
     """Block update kernel: one exponential-Euler step of the annulus induction ODEs
-    (or, without dynamic inflow, the quasi-steady annulus-average induction)."""
+    (or, without dynamic inflow, the quasi-steady annulus-average induction) and of the
+    unsteady-airfoil states, from the rotor evaluation that :func:`bem_output` left in
+    ``y`` at the same (t, x, u) (the scheduler's ``update_reads_outputs``)."""
     N = int(p[P_N])
-    work = np.empty(9 * N)
-    _rotor_eval(x, u, p, work, N < 0, work)
+    o = work_offset(N)
+    work = y[o:o + WORK_ROWS * N]
+    if p[P_UA] > 0.5 and x.shape[0] >= (1 + 3 * N_UA_STATES) * N:
+        ua_advance(x, work, p, dt)
     if p[P_DYN] < 0.5:
         for k in range(N):
             x[k] = work[8 * N + k]
@@ -879,13 +1132,24 @@ def bem_update(t, dt, x, u, p):
 
 
 @njit(cache=True)
+def ua_steady_fill(x, u, p):
+    """Set the unsteady-airfoil states of ``x`` to their steady values at the inputs ``u``
+    and the induction state in ``x`` (the states of a constant operating point)."""
+    N = int(p[P_N])
+    work = np.empty(WORK_ROWS * N)
+    _rotor_eval(x, u, p, work, N < 0, work)
+    if p[P_UA] > 0.5 and x.shape[0] >= (1 + 3 * N_UA_STATES) * N:
+        ua_advance(x, work, p, -1.0)
+
+
+@njit(cache=True)
 def quasi_steady_induction(x, u, p):
     """Annulus-average equilibrium-BEM induction speeds u_i = a V_x (element-wise
     steady BEM, eq. 4.15, averaged over the blades) at the inputs ``u``."""
     N = int(p[P_N])
     q = p.copy()
     q[P_DYN] = 0.0
-    work = np.empty(9 * N)
+    work = np.empty(WORK_ROWS * N)
     _rotor_eval(x, u, q, work, N < 0, work)
     out = np.empty(N)
     for k in range(N):
@@ -901,7 +1165,7 @@ def bem_equilibrium(x0, u, p, max_iter, tol):
     Returns (x, max |h| relative, iterations)."""
     N = int(p[P_N])
     x = x0.copy()
-    work = np.empty(9 * N)
+    work = np.empty(WORK_ROWS * N)
     res = 0.0
     it = 0
     for it in range(max_iter):

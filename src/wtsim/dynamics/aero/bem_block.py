@@ -36,15 +36,21 @@ direction of rotation], ``elem_pitch_moment_n`` [N m/m, nose-down],
 ``elem_cl``, ``elem_cd``, ``bem_state_flags`` (0 normal, 1 Buhl, 2 propeller brake,
 3 reversed tangential flow, 4 negative induction, 5 no flow / degenerate); per
 blade: ``blade_root_moop_n_m`` (RootMyc-like, aerodynamic part) and
-``blade_root_moip_n_m`` (RootMxc-like).
+``blade_root_moip_n_m`` (RootMxc-like); ``bem_work`` (internal): the rotor
+evaluation's annulus sums and element angles/speeds, which the update kernel reads
+(``update_reads_outputs``) instead of evaluating the rotor a second time.
 
 States: ``annulus_induction_speed_m_s`` (N), the annulus-average axial induction
-speeds; the initial state is the equilibrium of the induction equations at the
-initial operating point of the parameters (wind, rotor speed, pitch, yaw error,
-azimuth), so a run starts in equilibrium.
+speeds; with ``unsteady_airfoil`` (default: as the deck's AeroDyn ``UA_Mod``) five
+unsteady-airfoil states per blade element (3N each: two Kelvin-chain lags, C_n',
+f'', f''_c; see :mod:`wtsim.dynamics.aero.bem`).  The initial state is the
+equilibrium at the initial operating point of the parameters (wind, rotor speed,
+pitch, yaw error, azimuth), the airfoil states at rest there, so a run starts in
+equilibrium.  The unsteady-airfoil coefficients come from the deck's airfoil files
+(:func:`wtsim.dynamics.aero.airfoils.ua_coefficients_from_af_data`).
 
 :func:`bench_aero_update` times one aero step (output + update kernel: 3 blades x
-N elements and the induction ODE step).
+N elements, the induction ODE step and the airfoil states).
 """
 from __future__ import annotations
 
@@ -56,7 +62,8 @@ from numba import njit
 from pydantic import Field, field_validator, model_validator
 
 from wtsim.dynamics.aero import bem as K
-from wtsim.dynamics.aero.blade import (BladeElements, blade_stations_from_deck, discretise_blade,
+from wtsim.dynamics.aero.airfoils import UA_ROWS
+from wtsim.dynamics.aero.blade import (BladeElements, blade_stations_from_deck, discretise_blade, ua_from_deck,
                                        polar_table_from_deck)
 from wtsim.sim.block import Block, Params, Signal
 
@@ -112,6 +119,16 @@ class BEMAeroParams(Params):
     initial_pitch_rad: tuple[float, float, float] = (0.0, 0.0, 0.0)
     initial_yaw_error_rad: float = Field(default=0.0, ge=-np.pi / 2, le=np.pi / 2)
     initial_azimuth_rad: float = 0.0
+    unsteady_airfoil: bool = Field(default=False, description="unsteady airfoil aerodynamics on the element "
+                                   "loads (reduced Beddoes-Leishman with AeroDyn UA_Mod 3 output equations)")
+    ua_coefficients: np.ndarray | None = Field(default=None, description="(10, N) unsteady-airfoil "
+                                               "coefficients per element, rows airfoils.UA_ROWS")
+    ua_enabled: np.ndarray | None = Field(default=None, description="(N,) 1 where the element takes part")
+    speed_of_sound_m_s: float = Field(default=335.0, gt=100, le=2000, description="speed of sound [m/s]")
+    ua_cutout_rad: float = Field(default=float(np.radians(45.0)), gt=0.1, le=1.5,
+                                 description="|angle of attack| above which the airfoil is quasi-steady")
+    ua_min_speed_m_s: float = Field(default=1.0, ge=0, le=20,
+                                    description="relative speed below which the airfoil is quasi-steady")
     nacelle_yaw_input: bool = Field(default=False, description="take the nacelle yaw as an input: the rotor "
                                     "sees yaw_error_rad - nacelle_yaw_rad (the wind block projects with "
                                     "yaw_error_rad alone)")
@@ -126,6 +143,16 @@ class BEMAeroParams(Params):
     def _mat(cls, v):
         return _ro(v, 2)
 
+    @field_validator("ua_coefficients", mode="before")
+    @classmethod
+    def _ua_mat(cls, v):
+        return None if v is None else _ro(v, 2)
+
+    @field_validator("ua_enabled", mode="before")
+    @classmethod
+    def _ua_vec(cls, v):
+        return None if v is None else _ro(np.asarray(v, dtype=float), 1)
+
     @model_validator(mode="after")
     def _consistent(self):
         n = self.element_s_m.size
@@ -138,6 +165,15 @@ class BEMAeroParams(Params):
         for name in ("polar_cl", "polar_cd", "polar_cm"):
             if getattr(self, name).shape != (n, g):
                 raise ValueError(f"{name} must have shape ({n}, {g}), got {getattr(self, name).shape}")
+        if self.unsteady_airfoil:
+            if self.ua_coefficients is None or self.ua_coefficients.shape != (len(UA_ROWS), n):
+                raise ValueError(f"unsteady_airfoil needs ua_coefficients of shape ({len(UA_ROWS)}, {n})")
+            if self.ua_enabled is None or self.ua_enabled.shape != (n,):
+                raise ValueError(f"unsteady_airfoil needs ua_enabled of shape ({n},)")
+            on = self.ua_enabled > 0.5
+            c = self.ua_coefficients
+            if np.any(c[1][on] <= 0) or np.any(c[4:6][:, on] <= 0) or np.any(c[8:10][:, on] <= 0):
+                raise ValueError("ua_coefficients: C_nalpha, T_f0, T_p, b1, b2 must be > 0 where enabled")
         if self.hub_radius_m >= self.tip_radius_m:
             raise ValueError("hub_radius_m must be below tip_radius_m")
         s = self.element_s_m
@@ -176,6 +212,7 @@ class BEMAero(Block):
     Params = BEMAeroParams
     output_kernel = K.bem_output
     update_kernel = K.bem_update
+    update_reads_outputs = True
 
     def __init__(self, name, params, rate: int = 1, connect: dict | None = None) -> None:
         if isinstance(params, BEMAeroParams):       # input sizes depend on the parameters
@@ -218,18 +255,30 @@ class BEMAero(Block):
             Signal("bem_state_flags", "-", n3, "BEM state per element (0 normal .. 5 degenerate)"),
             Signal("blade_root_moop_n_m", "N*m", 3, "aerodynamic out-of-plane root moment (RootMyc-like)"),
             Signal("blade_root_moip_n_m", "N*m", 3, "aerodynamic in-plane root moment (RootMxc-like)"),
+            Signal("bem_work", "-", K.WORK_ROWS * self.params.n_elements,
+                   "the rotor evaluation kept for the state update (internal: induction-ODE annulus "
+                   "sums, element angle of attack and relative speed)"),
         )
 
     @property
     def states(self):
-        return (Signal("annulus_induction_speed_m_s", "m/s", self.params.n_elements,
-                       "annulus-average axial induction speed"),)
+        n = self.params.n_elements
+        st = (Signal("annulus_induction_speed_m_s", "m/s", n, "annulus-average axial induction speed"),)
+        if self.params.unsteady_airfoil:
+            n3 = 3 * n
+            st += (Signal("ua_aoa_lag_1_rad", "rad", n3, "Kelvin-chain lag 1 of alpha - alpha0 (A1, b1)"),
+                   Signal("ua_aoa_lag_2_rad", "rad", n3, "Kelvin-chain lag 2 of alpha - alpha0 (A2, b2)"),
+                   Signal("ua_normal_coeff_lagged", "-", n3, "C_n' (potential C_n lagged by T_p)"),
+                   Signal("ua_separation_point", "-", n3, "f'' (separation point lagged by T_f0)"),
+                   Signal("ua_separation_point_chord", "-", n3, "f''_c (chordwise, lagged by T_f0)"))
+        return st
 
     def n_outputs(self) -> int:  # instance-level: sizes depend on N
-        return K.Y_SCALARS + K.N_ELEM_OUT * 3 * self.params.n_elements + 6
+        return K.work_offset(self.params.n_elements) + K.WORK_ROWS * self.params.n_elements
 
     def n_states(self) -> int:
-        return self.params.n_elements
+        n = self.params.n_elements
+        return n * (1 + 3 * K.N_UA_STATES) if self.params.unsteady_airfoil else n
 
     # ------------------------------------------------------------- packing
     def pack_params(self) -> np.ndarray:
@@ -269,12 +318,20 @@ class BEMAero(Block):
         head[K.P_SKEWMOM] = 1.0 if p.skewed_momentum == "glauert" else 0.0
         head[K.P_ELASTIC] = 1.0 if self.elastic else 0.0
         head[K.P_NACYAW] = 1.0 if p.nacelle_yaw_input else 0.0
+        head[K.P_UA] = 1.0 if p.unsteady_airfoil else 0.0
+        head[K.P_SOUND] = p.speed_of_sound_m_s
+        head[K.P_UACUT] = p.ua_cutout_rad
+        head[K.P_UAUMIN] = p.ua_min_speed_m_s
         head[K.P_SPEC:K.P_SPEC + 7] = p.aoa_grid_spec
         r = s * np.cos(p.precone_rad)
         arrays = [s, r, p.element_width_m, p.chord_m, p.twist_rad, K.fa_weighting(s / R),
                   3.0 * p.chord_m / (2.0 * np.pi * s), s - p.hub_radius_m]
+        if p.unsteady_airfoil:
+            ua = np.concatenate([p.ua_coefficients.ravel(), p.ua_enabled])
+        else:
+            ua = np.zeros(K.N_UA_ROWS * n)
         return np.concatenate([head, *arrays, p.polar_cl.ravel(), p.polar_cd.ravel(),
-                               p.polar_cm.ravel()]).astype(np.float64)
+                               p.polar_cm.ravel(), ua]).astype(np.float64)
 
     def input_vector(self, wind_m_s, rotor_speed_rad_s, pitch_rad, yaw_error_rad=0.0,
                      azimuth_rad=0.0) -> np.ndarray:
@@ -297,12 +354,15 @@ class BEMAero(Block):
     def equilibrium_state(self, u: np.ndarray, packed: np.ndarray | None = None) -> np.ndarray:
         """Induction state in equilibrium at inputs ``u`` (steady BEM start, then Newton on eq. 4.28)."""
         p = self.pack_params() if packed is None else packed
-        x0 = K.quasi_steady_induction(np.zeros(self.params.n_elements), u, p)
-        if not self.params.dynamic_inflow:
-            return x0
-        x, res, _ = K.bem_equilibrium(x0, u, p, 60, 1e-10)
-        if not np.all(np.isfinite(x)) or res > 1e-6:
-            return x0
+        n = self.params.n_elements
+        x = np.zeros(self.n_states())
+        x[:n] = K.quasi_steady_induction(x, u, p)
+        if self.params.dynamic_inflow:
+            xe, res, _ = K.bem_equilibrium(x, u, p, 60, 1e-10)
+            if np.all(np.isfinite(xe)) and res <= 1e-6:
+                x = xe
+        if self.params.unsteady_airfoil:
+            K.ua_steady_fill(x, u, p)       # unsteady-airfoil states at rest at this point
         return x
 
     def initial_state(self) -> np.ndarray:
@@ -333,19 +393,22 @@ class BEMAero(Block):
                               polar_method: str = "linear") -> BladeElements:
         deck = turbine.deck
         return discretise_blade(blade_stations_from_deck(deck), polar_table_from_deck(deck, polar_method),
-                                n_elements, layout)
+                                n_elements, layout, ua_from_deck(deck))
 
     @classmethod
     def from_turbine(cls, turbine, n_elements: int = 14, initial_wind: float = 11.4,
                      initial_rotor_speed: float | None = None, initial_pitch=0.0,
                      dynamic_inflow: bool = True, oblique_model: str = "schepers",
                      initial_yaw_error: float = 0.0, name: str = "aero", layout: str = "structural",
-                     polar_method: str = "linear", connect: dict | None = None, **overrides) -> "BEMAero":
+                     polar_method: str = "linear", connect: dict | None = None,
+                     unsteady_airfoil: bool | None = None, **overrides) -> "BEMAero":
         """A block for ``turbine`` (a :class:`~wtsim.model.turbine.Turbine`).
 
         ``initial_rotor_speed`` defaults to the rated rotor speed of the process
-        file; ``initial_pitch`` [rad] may be one value or three.  Further
-        :class:`BEMAeroParams` fields can be given as keyword arguments."""
+        file; ``initial_pitch`` [rad] may be one value or three.  ``unsteady_airfoil``
+        None follows the deck (AeroDyn ``UA_Mod`` > 0), and the deck's ``UAStartRad``/
+        ``UAEndRad`` limit the elements taking part.  Further :class:`BEMAeroParams`
+        fields can be given as keyword arguments."""
         deck = turbine.deck
         if deck.n_blades != 3:
             raise ValueError("the BEM block models three-bladed rotors")
@@ -354,6 +417,12 @@ class BEMAero(Block):
             op = turbine.process.operation
             initial_rotor_speed = op.rated_gen_speed_rad_s / deck.gearbox_ratio
         pitch = tuple(float(v) for v in np.broadcast_to(np.asarray(initial_pitch, float), (3,)))
+        ad = deck.raw.get("AeroDyn", {})
+        if unsteady_airfoil is None:
+            unsteady_airfoil = int(ad.get("UA_Mod", ad.get("UAMod", 0)) or 0) > 0
+        ua_on = el.ua_on.astype(float)
+        rr = el.s_m / deck.tip_radius_m
+        ua_on *= (rr >= float(ad.get("UAStartRad", 0.0) or 0.0)) & (rr <= float(ad.get("UAEndRad", 1.0) or 1.0))
         kw = dict(
             air_density_kg_m3=deck.air_density_kg_m3, tip_radius_m=deck.tip_radius_m,
             hub_radius_m=deck.hub_radius_m, precone_rad=deck.precone_rad, tilt_rad=-deck.shaft_tilt_rad,
@@ -362,7 +431,9 @@ class BEMAero(Block):
             aoa_grid_spec=tuple(float(v) for v in el.table.grid.spec),
             dynamic_inflow=dynamic_inflow, oblique_model=oblique_model,
             initial_wind_m_s=initial_wind, initial_rotor_speed_rad_s=initial_rotor_speed,
-            initial_pitch_rad=pitch, initial_yaw_error_rad=initial_yaw_error)
+            initial_pitch_rad=pitch, initial_yaw_error_rad=initial_yaw_error,
+            unsteady_airfoil=bool(unsteady_airfoil), ua_coefficients=el.ua, ua_enabled=ua_on,
+            speed_of_sound_m_s=float(ad.get("SpdSound", 335.0) or 335.0))
         kw.update(overrides)
         return cls(name, BEMAeroParams(**kw), connect=connect)
 
@@ -412,7 +483,7 @@ def _bench_loop(n, x, u, y, p, dt):
     for i in range(n):
         u[2] = (u[2] + 0.0127) % (2.0 * np.pi)
         K.bem_output(0.0, x, u, y, p)
-        K.bem_update(0.0, dt, x, u, p)
+        K.bem_update(0.0, dt, x, u, p, y)
 
 
 def bench_aero_update(n: int = 20000, turbine="nrel5mw", n_elements: int = 14) -> float:

@@ -38,11 +38,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wtsim.dynamics.aero.airfoils import (PolarTable, polars_from_af_data, resample_polars,
-                                          section_properties, aoa_grid)
+from wtsim.dynamics.aero.airfoils import (PolarTable, aoa_grid, polars_from_af_data, resample_polars,
+                                          section_properties, section_ua, ua_coefficients_from_af_data)
 
 __all__ = ["BladeStations", "BladeElements", "blade_stations_from_deck", "element_layout",
-           "discretise_blade", "polar_table_from_deck"]
+           "discretise_blade", "polar_table_from_deck", "ua_from_deck"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -81,6 +81,8 @@ class BladeElements:
     tip_radius_m: float
     precone_rad: float
     table: PolarTable
+    ua: np.ndarray | None = None          # (10, N) unsteady-airfoil coefficients, airfoils.UA_ROWS
+    ua_on: np.ndarray | None = None       # (N,) elements taking part in the unsteady-airfoil model
 
     @property
     def n(self) -> int:
@@ -104,6 +106,13 @@ def polar_table_from_deck(deck, method: str = "linear", grid=None) -> PolarTable
     if names:
         names = [n.replace("\\", "/").rsplit("/", 1)[-1] for n in names]
     return resample_polars(polars_from_af_data(ad["af_data"], names), grid or aoa_grid(), method)
+
+
+def ua_from_deck(deck) -> tuple[np.ndarray, np.ndarray]:
+    """Per-airfoil unsteady-airfoil coefficients of the deck's AeroDyn airfoil files
+    (see :func:`wtsim.dynamics.aero.airfoils.ua_coefficients_from_af_data`)."""
+    ad = deck.raw["AeroDyn"]
+    return ua_coefficients_from_af_data(ad["af_data"], flookup=bool(ad.get("FLookup", True)))
 
 
 def element_layout(blade_span_m: float, n_elements: int = 14, layout: str = "structural",
@@ -138,7 +147,7 @@ def element_layout(blade_span_m: float, n_elements: int = 14, layout: str = "str
 
 
 def discretise_blade(stations: BladeStations, table: PolarTable, n_elements: int = 14,
-                     layout: str = "structural") -> BladeElements:
+                     layout: str = "structural", ua=None) -> BladeElements:
     """Cut the blade of ``stations`` into elements; section properties from :func:`section_properties`."""
     blade_span = stations.tip_radius_m - stations.hub_radius_m
     if blade_span <= 0:
@@ -147,6 +156,9 @@ def discretise_blade(stations: BladeStations, table: PolarTable, n_elements: int
     chord, twist, cl, cd, cm = section_properties(stations.span_m, stations.chord_m, stations.twist_rad,
                                                   stations.af_index, table, span)
     s = stations.hub_radius_m + span
+    ua_el = ua_on = None
+    if ua is not None:
+        ua_el, ua_on = section_ua(stations.span_m, stations.af_index, ua[0], ua[1], span)
     return BladeElements(layout, span, s, s * np.cos(stations.precone_rad), width, chord, twist,
                          cl, cd, cm, stations.hub_radius_m, stations.tip_radius_m,
-                         stations.precone_rad, table)
+                         stations.precone_rad, table, ua_el, ua_on)

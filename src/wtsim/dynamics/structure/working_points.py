@@ -275,7 +275,9 @@ def build_working_points(turbine, points: list | None = None, dt: float | None =
                                              blade_torsion=blade_torsion)
     pts = list(points) if points is not None else default_working_points(turbine)
     _check_chain(pts)
-    options = dict(dt=dt, n_blade_modes=n_blade_modes, n_tower_modes=n_tower_modes, torque_source=torque_source)
+    ua = turbine.process.aero.unsteady_airfoil_flag()     # mean loads as the closed loop's BEM makes them
+    options = dict(dt=dt, n_blade_modes=n_blade_modes, n_tower_modes=n_tower_modes, torque_source=torque_source,
+                   unsteady_airfoil=ua)
     key = _hash(sd, turbine, pts, options)
     path = cache_dir() / f"wps-{key}.npz"
     if cache and path.is_file():
@@ -286,7 +288,7 @@ def build_working_points(turbine, points: list | None = None, dt: float | None =
     from wtsim.dynamics.aero.bem_block import BEMAero
 
     aero = BEMAero.from_turbine(turbine, n_elements=sd.blade.n_elements, dynamic_inflow=False,
-                                oblique_model="none", tilt_rad=0.0)
+                                oblique_model="none", tilt_rad=0.0, unsteady_airfoil=ua)
     loads = [mean_aero_loads(turbine, p.wind_m_s, p.omega_rad_s, p.pitch_rad, sd.blade.n_elements, aero)
              for p in pts]
     damp = component_damping(sd)
