@@ -22,7 +22,7 @@ run: $(STAMP)
 	$(VENV)/bin/wtsim run --controller rosco --wind step:8,14@60 --tmax 120 --out runs/default
 
 test: $(STAMP)
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n 2 --dist loadfile
 
 bench: $(STAMP)
 	$(VENV)/bin/wtsim bench

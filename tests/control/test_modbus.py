@@ -73,7 +73,10 @@ def test_plc_reads_speed_and_commands_emergency_stop(nrel5mw, tmp_path):
     t = res.channel("Time")
     assert st[0] == 2 and st[-1] == 4
     t_switch = t[np.argmax(st == 4)]
-    assert 0.5 < t_switch < 5.0
+    # the write came 0.5 s of wall time after the registers first filled; paced at real
+    # time the simulation was then about 0.5 s in, a little less when the machine is loaded
+    # (seen: 0.47 s with two test workers) -- the stop acted on the PLC's command, not before
+    assert 0.3 < t_switch < 5.0
     assert res.channel("GenTqCom")[st == 4].max() == 0.0
 
 

@@ -559,6 +559,20 @@ def element_loads(Un, Ul, chord, theta, rho, cl_row, cd_row, cm_row, spec):
 
 # ------------------------------------------------------------ unsteady airfoil
 @njit(cache=True, inline="always")
+def _separation_point(cn, cn_pot):
+    """f = (2 sqrt(C_n / C_n,pot) - 1)^2, clipped to [0, 1] (AeroDyn Get_f_from_Lookup; 1 at
+    alpha0, where C_n,pot = C_nalpha/beta (alpha - alpha0) vanishes)."""
+    tmp = 0.0
+    if abs(cn_pot) > 1e-9 and cn != 0.0:
+        tmp = cn / cn_pot
+        if tmp < 0.0:
+            tmp = 0.0
+    r = 2.0 * math.sqrt(tmp) - 1.0
+    f = r * r
+    return f if f < 1.0 else 1.0
+
+
+@njit(cache=True, inline="always")
 def _ua_f(alpha, cnab, a0, cd0, p, ocl, ocd, ocm, spec):
     """Separation point f and fully separated C_n at alpha from the static polar (AeroDyn
     Get_f_from_Lookup, UA_Mod 3): C_n = C_l cos a + (C_d - C_d0) sin a,
@@ -566,15 +580,7 @@ def _ua_f(alpha, cnab, a0, cd0, p, ocl, ocd, ocm, spec):
     cl, cd, cm, dcl, dcd = _lookup_flat(alpha, p, ocl, ocd, ocm, spec)
     cn = cl * math.cos(alpha) + (cd - cd0) * math.sin(alpha)
     den = cnab * (alpha - a0)
-    tmp = 0.0
-    if abs(den) > 1e-9 and cn != 0.0:
-        tmp = cn / den
-        if tmp < 0.0:
-            tmp = 0.0
-    r = 2.0 * math.sqrt(tmp) - 1.0
-    f = r * r
-    if f > 1.0:
-        f = 1.0
+    f = _separation_point(cn, den)
     cnfs = 0.0
     if f < 1.0 - 1e-9:
         cnfs = (cn - den * f) / (1.0 - f)
@@ -592,15 +598,7 @@ def _ua_f_fc(alpha, cnab, a0, cd0, eta, p, ocl, ocd, ocm, spec):
     cn = cl * ca + (cd - cd0) * sa
     da = alpha - a0
     den = cnab * da
-    tmp = 0.0
-    if abs(den) > 1e-9 and cn != 0.0:
-        tmp = cn / den
-        if tmp < 0.0:
-            tmp = 0.0
-    r = 2.0 * math.sqrt(tmp) - 1.0
-    f = r * r
-    if f > 1.0:
-        f = 1.0
+    f = _separation_point(cn, den)
     denc = eta * den * sa / ca
     if abs(alpha) < 1e-6 or abs(da) < 1e-6 or abs(denc) < 1e-12:
         return f, FC_LIMIT

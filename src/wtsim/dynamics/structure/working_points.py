@@ -202,7 +202,7 @@ class WorkingPointSet:
                    counts=np.array([self.n_startup, self.n_partial, self.n_full]), dt=np.array(self.dt))
         for k, v in self.meta.items():
             arr["meta_" + k] = np.asarray(v)
-        tmp = path.with_suffix(".tmp.npz")
+        tmp = path.with_suffix(f".{os.getpid()}.tmp.npz")      # concurrent builders (test workers)
         np.savez_compressed(tmp, **arr)
         os.replace(tmp, path)
         return path
