@@ -25,7 +25,7 @@ test: $(STAMP)
 	$(PY) -m pytest -q -n 2 --dist loadfile
 
 bench: $(STAMP)
-	$(VENV)/bin/wtsim bench
+	$(VENV)/bin/wtsim bench --out benchmarks/results.json
 
 clean:
 	rm -rf $(VENV) runs
