@@ -16,7 +16,10 @@ TowerHt + Twr2Shft; the loads averaged over 8 azimuth sectors; tip and hub loss,
 tangential induction and drag in the induction all on; air density from
 AeroDyn; lambda = Omega TipRad / U and coefficients on the swept area
 pi (TipRad cos precone)^2.  ``layout="structural"`` (with ``n_elements``) gives
-the surface of the block's own discretisation instead.
+the surface of the block's own discretisation instead.  The airfoils are
+quasi-steady (the static polars, as CCBlade): the closed-loop BEM's unsteady airfoil
+model (:mod:`wtsim.dynamics.aero.bem`) has a steady state of its own, with a C_P
+about 5 % lower at TSR 7.4 on the NREL 5-MW, which this surface does not include.
 
 References: ROSCO toolbox (``rosco/toolbox/turbine.py``, ``utilities.py``), NREL
 CCBlade (``ccblade.py``), Ning 2014, Buhl 2005.
