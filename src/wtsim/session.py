@@ -152,6 +152,8 @@ def simulate(turbine: Turbine | str = "nrel5mw", controller: str = "builtin",
         "wall_time_s": wall,
         "real_time_factor": sim_t / wall if wall > 0 else math.inf,
         "controller_time_s": ctrl_s,
+        # warnings the controller returned (DISCON aviFAIL > 0 with its message), the last 100
+        "controller_messages": list(getattr(getattr(plant.controller, "controller", None), "messages", [])),
         "plant_real_time_factor": sim_t / (wall - ctrl_s) if wall > ctrl_s else math.inf,
         "block_cost_us_per_step": {k: round(v, 3) for k, v in costs.items()},
         "initial_operating_point": {

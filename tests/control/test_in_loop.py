@@ -21,11 +21,40 @@ void DISCON(float *avr, int *fail, const char *infile, char *outname, char *msg)
 """
 
 
+# as CLOCK_C, and a warning (aviFAIL = 1 with a message) in the calls at t = 0.05 and 0.07 s
+WARNING_C = r"""
+#include <stdio.h>
+void DISCON(float *avr, int *fail, const char *infile, char *outname, char *msg) {
+    int k = (int)(avr[1] * 100.0f + 0.5f);
+    *fail = 0;
+    avr[46] = 1000.0f * avr[1];
+    avr[44] = 0.0f;
+    if (avr[0] == 1.0f && (k == 5 || k == 7)) {
+        *fail = 1;
+        snprintf(msg, 64, "test warning at step %d", k);
+    }
+}
+"""
+
+
 @pytest.fixture(scope="module")
 def clibs(tmp_path_factory):
     d = tmp_path_factory.mktemp("inloop")
     return {k: _compile(v, d / f"lib{k}.so") for k, v in
-            {"failing": FAILING_C, "nosym": NOSYM_C, "clock": CLOCK_C}.items()}
+            {"failing": FAILING_C, "nosym": NOSYM_C, "clock": CLOCK_C, "warning": WARNING_C}.items()}
+
+
+def test_controller_warning_is_kept_and_the_run_goes_on(nrel5mw, clibs, param, tmp_path):
+    """aviFAIL > 0 from the compiled step: the sample's commands act as usual, the message
+    is kept (summary.json ``controller_messages``) and the run completes."""
+    res = simulate(nrel5mw, f"{clibs['warning']}:{param}", "11.4", 0.2, tmp_path / "run", aero="rotor_effective")
+    assert res.status == "completed"
+    assert res.summary["controller_messages"] == ["t = 0.05 s: test warning at step 5",
+                                                  "t = 0.07 s: test warning at step 7"]
+    t, q = res.channel("Time"), res.channel("GenTqCom")
+    # the commands of the warning samples acted one step later, as every sample's
+    for tc in (0.05, 0.07):
+        assert q[np.argmin(np.abs(t - (tc + 0.01)))] == pytest.approx(tc, rel=1e-5)   # kN m = 1000 N m x t
 
 
 @pytest.fixture

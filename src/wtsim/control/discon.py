@@ -16,9 +16,15 @@ Layers
 * :class:`DisconController`: the adapter between the simulator's measurement and
   command vectors (:mod:`wtsim.control.interface`) and the swap array
   (:mod:`wtsim.control.swap`, looked up by name: no record numbers in this module).
-  Every foreign call goes through one checked call, :meth:`DisconController._call`,
-  which also times it (``call_count``, ``call_time_s``) so the simulator can report
-  the controller's own cost apart from the plant's.
+  Every foreign call goes through one compiled call, :func:`discon_call` (records
+  filled for the status, aviFAIL/avcMSG reset, the call timed on CLOCK_MONOTONIC into
+  ``call_count`` / ``call_time_s``, so the simulator reports the controller's own cost
+  apart from the plant's); the time-step call :func:`discon_sample` adds the read-back
+  and the host-side checks and returns a code that one Python handler,
+  :meth:`DisconController.sample_result`, turns into a note or a typed error
+  (:class:`DisconFailure`, :class:`DisconProtocolError`).  The plant's step calls
+  :func:`discon_sample` from compiled code through the addresses in
+  :attr:`DisconController.call_args` (:class:`wtsim.control.external.DisconBlock`).
 * Helpers: :func:`rosco_paths`, :func:`prepare_rosco_param_file`,
   :func:`redirect_fd_stdout` (ROSCO prints through Fortran unit 6 = fd 1).
 """
