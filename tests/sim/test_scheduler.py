@@ -156,3 +156,101 @@ def test_recorder_without_keep_discards_flushed_rows():
     Simulation(d, rec).advance(10)
     rec.flush()
     assert rec.rows_flushed == 10 and rec.data().shape == (0, 2)
+
+
+# ---------------------------------------------------------------- host requests
+@njit(cache=True)
+def _asker_upd(t, dt, x, u, p):
+    # x = [integral of the input, request]; asks the host at the steps k in p
+    x[0] += dt * u[0]
+    k = int(round(t / dt))
+    for j in range(p.shape[0]):
+        if k == int(p[j]):
+            x[1] = 1.0 + j
+
+
+class Asker(Block):
+    """Integrates its input and asks the host at given steps (``serve`` logs and clears)."""
+    inputs = (Signal("a", "-"),)
+    outputs = (Signal("c", "-"),)
+    states = (Signal("c", "-"), Signal("request", "-"))
+    Params = GainP
+    output_kernel = _int_out
+    update_kernel = _asker_upd
+    request_state = "request"
+
+    def __init__(self, name, steps, fail_at=None):
+        super().__init__(name, GainP())
+        object.__setattr__(self, "steps", tuple(steps))
+        object.__setattr__(self, "log", [])
+        object.__setattr__(self, "fail_at", fail_at)
+
+    def pack_params(self):
+        return np.array(self.steps, float)
+
+    def serve(self, t, x, u):
+        self.log.append((round(t, 9), int(x[1]), float(u[0]), float(x[0])))
+        if self.fail_at is not None and int(x[1]) == self.fail_at:
+            raise RuntimeError("served a failure")
+        x[1] = 0.0
+
+
+def test_host_requests_stop_the_compiled_run_at_their_step():
+    """The compiled run stops after the step whose update raised the request; ``serve``
+    sees that step's time, inputs and updated state; the trajectory is that of a run
+    without requests."""
+    dt = 0.1
+    ask = Asker("q", steps=(3, 7))
+    d = Diagram([Ramp("r", GainP(gain=2.0)), ask], dt)
+    rec = Recorder(d, [Channel("C", "-", "c")])
+    sim = Simulation(d, rec)
+    sim.advance(10)
+    # served at steps 3 and 7: input a = 2 t there; state = integral up to t + dt
+    assert [(t, j) for t, j, _, _ in ask.log] == [(0.3, 1), (0.7, 2)]
+    assert [a for _, _, a, _ in ask.log] == pytest.approx([0.6, 1.4])
+    assert [c for _, _, _, c in ask.log] == pytest.approx([dt * 2 * dt * sum(range(k + 1)) for k in (3, 7)])
+    plain = Diagram([Ramp("r", GainP(gain=2.0)), Integrator("q", GainP(), connect={"b": "r.a"})], dt)
+    rec2 = Recorder(plain, [Channel("C", "-", "c")])
+    Simulation(plain, rec2).advance(10)
+    assert np.array_equal(rec.data(), rec2.data())
+    assert sim.k == 10 and d.store.view("q")[1] == 0.0
+
+
+def test_failing_request_leaves_the_run_at_its_step():
+    ask = Asker("q", steps=(4,), fail_at=1)
+    d = Diagram([Ramp("r", GainP()), ask], 0.1)
+    sim = Simulation(d)
+    with pytest.raises(RuntimeError, match="served a failure"):
+        sim.advance(10)
+    assert sim.k == 4            # the step of the failure: recorded, not counted as done
+
+
+@njit(cache=True)
+def _sq_out(t, x, u, y, p):
+    y[0] = u[0] * u[0]          # an "expensive" evaluation the update reuses
+
+
+@njit(cache=True)
+def _sq_upd(t, dt, x, u, p, y):
+    x[0] += dt * y[0]
+
+
+class SquareIntegrator(Block):
+    inputs = (Signal("a", "-"),)
+    outputs = (Signal("sq", "-"),)
+    states = (Signal("s", "-"),)
+    feedthrough = frozenset({"a"})
+    Params = GainP
+    output_kernel = _sq_out
+    update_kernel = _sq_upd
+    update_reads_outputs = True
+
+
+def test_update_reads_the_outputs_of_the_same_step():
+    """``update_reads_outputs``: the update gets the block's outputs evaluated at the same
+    (t, x, u): integral of (2 t)^2 by explicit Euler."""
+    dt = 0.1
+    d = Diagram([Ramp("r", GainP(gain=2.0)), SquareIntegrator("s", GainP(), rate=2)], dt)
+    Simulation(d).advance(10)
+    # updated at k = 0, 2, .., 8 with step 2 dt and the square of a = 2 t_k
+    assert d.store.view("s")[0] == pytest.approx(sum(2 * dt * (2 * k * dt) ** 2 for k in range(0, 10, 2)))
