@@ -126,28 +126,39 @@ def limited_flow(g_open, p, phi_max):
 # --------------------------------------------------------------------------- scalar monotone solver
 
 @njit(cache=True, inline="always")
-def _resid(kind, x, a, pump):
-    if kind == 0:
-        # single circuit: a = [p_n, C/h, R, phi0_rat, p0, omega]
-        return (a[1] * (x - a[0]) - pump_flow(x, a[5], pump) + x / a[2]
-                + pre_pressure_leak(x, a[3], a[4]))
-    # kind 1: two-storage pump side, p_s given: a = TS layout + [p_pn, p_s, h, omega, d_po]
+def _resid_pump_side(x, a, pump):
+    """Two-storage pump-side balance for a given system pressure:
+    a = TS layout + [p_pn, p_s, h, omega, d_po, ...]."""
     return (a[TS_CP] / a[TS_N + 2] * (x - a[TS_N]) - pump_flow(x, a[TS_N + 3], pump)
             + a[TS_GPL] * x + limited_flow(a[TS_N + 4] * a[TS_GPO], x, a[TS_POMAX])
             + check_valve_flow(x - a[TS_N + 1], a[TS_GUV], a[TS_P0UV], a[TS_UVMAX]))
 
 
+@njit(cache=True, inline="always")
+def _resid(kind, x, a, pump, b):
+    if kind == 0:
+        # single circuit: a = [p_n, C/h, R, phi0_rat, p0, omega]
+        return (a[1] * (x - a[0]) - pump_flow(x, a[5], pump) + x / a[2]
+                + pre_pressure_leak(x, a[3], a[4]))
+    # kind 2: two-storage pump side with the system pressure eliminated (it follows the
+    # pump-side pressure through _system_pressure on ``b``): a = TS layout + [p_pn, (p_s,
+    # written here), h, omega, d_po, p_sn, valve_pos]
+    a[TS_N + 1] = _system_pressure(x, a[TS_N + 5], a[TS_N + 2], a[TS_N + 6], b, pump)
+    return _resid_pump_side(x, a, pump)
+
+
 @njit(cache=True)
-def _solve(kind, lo, hi, a, pump):
-    """Root of the increasing residual on [lo, hi] (Illinois / regula falsi)."""
-    flo = _resid(kind, lo, a, pump)
+def _solve(kind, lo, hi, a, pump, b, tol):
+    """Root of the increasing residual ``kind`` on [lo, hi] (Illinois / regula falsi),
+    to a bracket of ``tol`` (abs(hi) + 1); ``hi`` is doubled until it brackets."""
+    flo = _resid(kind, lo, a, pump, b)
     if flo >= 0.0:
         return lo
-    fhi = _resid(kind, hi, a, pump)
+    fhi = _resid(kind, hi, a, pump, b)
     k = 0
     while fhi <= 0.0 and k < 60:
         hi = 2.0 * hi + 1.0
-        fhi = _resid(kind, hi, a, pump)
+        fhi = _resid(kind, hi, a, pump, b)
         k += 1
     side = 0
     x = lo
@@ -155,7 +166,7 @@ def _solve(kind, lo, hi, a, pump):
         x = (lo * fhi - hi * flo) / (fhi - flo)
         if not (lo < x < hi):
             x = 0.5 * (lo + hi)
-        fx = _resid(kind, x, a, pump)
+        fx = _resid(kind, x, a, pump, b)
         if fx == 0.0:
             return x
         if fx < 0.0:
@@ -168,7 +179,7 @@ def _solve(kind, lo, hi, a, pump):
             if side == 1:
                 flo *= 0.5
             side = 1
-        if hi - lo <= 1e-12 * (abs(hi) + 1.0):
+        if hi - lo <= tol * (abs(hi) + 1.0):
             break
     return x
 
@@ -203,7 +214,7 @@ def circuit_pressure_step(p, h, capacity, resistance, leak_flow, pre_pressure, o
     a[5] = omega
     r = omega / pump[2]
     hi = max(p, pump[1] * r * r, pre_pressure) + 1.0
-    return _solve(0, 0.0, hi, a, pump)
+    return _solve(0, 0.0, hi, a, pump, a, 1e-12)
 
 
 def circuit_working_point(omega: float, resistance: float, leak_flow: float, pre_pressure: float,
@@ -303,54 +314,19 @@ def _system_pressure(p_p, p_sn, h, valve_pos, a, pump):
     return lo
 
 
-@njit(cache=True, inline="always")
-def _pump_side_resid(x, p_pn, p_sn, h, omega, relief, valve_pos, a, b, pump):
-    ps = _system_pressure(x, p_sn, h, valve_pos, b, pump)
-    a[TS_N] = p_pn
-    a[TS_N + 1] = ps
+@njit(cache=True)
+def _pump_side_pressure(p_p, p_s, h, omega, pump, ts, relief, valve_pos, a, b):
+    """Backward-Euler pump-side pressure for a held relief-valve opening (the residual
+    with the system pressure eliminated, :func:`_resid` kind 2)."""
+    r = omega / pump[2]
+    hi = max(p_p, pump[1] * r * r, p_s + ts[TS_P0UV]) + 1.0
+    a[TS_N] = p_p
     a[TS_N + 2] = h
     a[TS_N + 3] = omega
     a[TS_N + 4] = relief
-    return _resid(1, x, a, pump)
-
-
-@njit(cache=True)
-def _pump_side_pressure(p_p, p_s, h, omega, pump, ts, relief, valve_pos, a, b):
-    """Backward-Euler pump-side pressure for a held relief-valve opening."""
-    r = omega / pump[2]
-    lo = 0.0
-    hi = max(p_p, pump[1] * r * r, p_s + ts[TS_P0UV]) + 1.0
-    flo = _pump_side_resid(lo, p_p, p_s, h, omega, relief, valve_pos, a, b, pump)
-    if flo >= 0.0:
-        return lo
-    fhi = _pump_side_resid(hi, p_p, p_s, h, omega, relief, valve_pos, a, b, pump)
-    k = 0
-    while fhi <= 0.0 and k < 60:
-        hi = 2.0 * hi + 1.0
-        fhi = _pump_side_resid(hi, p_p, p_s, h, omega, relief, valve_pos, a, b, pump)
-        k += 1
-    side = 0
-    pp = lo
-    for _ in range(200):
-        pp = (lo * fhi - hi * flo) / (fhi - flo)
-        if not (lo < pp < hi):
-            pp = 0.5 * (lo + hi)
-        fx = _pump_side_resid(pp, p_p, p_s, h, omega, relief, valve_pos, a, b, pump)
-        if fx == 0.0:
-            break
-        if fx < 0.0:
-            lo, flo = pp, fx
-            if side == -1:
-                fhi *= 0.5
-            side = -1
-        else:
-            hi, fhi = pp, fx
-            if side == 1:
-                flo *= 0.5
-            side = 1
-        if hi - lo <= 1e-11 * (abs(hi) + 1.0):
-            break
-    return pp
+    a[TS_N + 5] = p_s
+    a[TS_N + 6] = valve_pos
+    return _solve(2, 0.0, hi, a, pump, b, 1e-11)
 
 
 @njit(cache=True)
@@ -367,8 +343,8 @@ def two_storage_step(p_p, p_s, h, omega, pump, ts, relief_state, valve_pos, out)
     balances the storage.  ``out`` receives [p_p, p_s, phi_pmp, phi_uv, phi_po,
     phi_sv, phi_pl, phi_sl].  Returns the relief state after the step.
     """
-    a = np.empty(TS_N + 5)
-    b = np.empty(TS_N + 5)
+    a = np.empty(TS_N + 7)
+    b = np.empty(TS_N + 7)
     for i in range(TS_N):
         a[i] = ts[i]
         b[i] = ts[i]
