@@ -21,8 +21,9 @@ list stays true):
   (AeroDyn's 17 nodes with trapezoidal weights give C_P 0.456 with the same BEM);
 * at 20 m/s the tip deflection OoPDefl1 is 18 % above ElastoDyn's while the root moment
   is within 4 %: the deflection per root moment grows with pitch faster than in
-  ElastoDyn (16 m/s +10 %), possibly the lumped blade's flap/edge coupling under pitch
-  against ElastoDyn's two flap modes and one edge mode (not confirmed);
+  ElastoDyn (16 m/s +10 %).  Not the modal truncation as such (3 blade modes of wtsim's
+  basis instead of 6 change it by < 0.1 %); ElastoDyn's fixed polynomial mode shapes and
+  its flap/edge coupling under pitch and structural twist remain the candidates;
 * the tower's own aerodynamic drag (AeroDyn ``TwrAero``, on in the reference) is in the
   plant (:mod:`wtsim.dynamics.aero.tower_drag`); without it TwrBsMyt fell short by 7 % at
   16 m/s and 12.5 % at 20 m/s.
