@@ -33,6 +33,9 @@ def test_deck_switches_the_model_and_its_coefficients(nrel5mw):
     p = blk.params
     assert p.unsteady_airfoil            # the deck's AeroDyn has UA_Mod = 3
     assert p.speed_of_sound_m_s == 335.0
+    # the deck's BEMT switches: tip and hub loss, tangential induction, no drag in the induction
+    assert p.tip_loss and p.hub_loss == "aerodyn" and p.tangential_induction
+    assert not p.drag_in_axial_induction and not p.drag_in_tangential_induction
     c = p.ua_coefficients
     n = p.n_elements
     assert c.shape == (10, n) and blk.n_states() == 16 * n

@@ -407,7 +407,8 @@ class BEMAero(Block):
         ``initial_rotor_speed`` defaults to the rated rotor speed of the process
         file; ``initial_pitch`` [rad] may be one value or three.  ``unsteady_airfoil``
         None follows the deck (AeroDyn ``UA_Mod`` > 0), and the deck's ``UAStartRad``/
-        ``UAEndRad`` limit the elements taking part.  Further :class:`BEMAeroParams`
+        ``UAEndRad`` limit the elements taking part; ``TipLoss``, ``HubLoss``, ``TanInd``, ``AIDrag``
+        and ``TIDrag`` are taken from the deck too (the loads always include drag).  Further :class:`BEMAeroParams`
         fields can be given as keyword arguments."""
         deck = turbine.deck
         if deck.n_blades != 3:
@@ -418,6 +419,11 @@ class BEMAero(Block):
             initial_rotor_speed = op.rated_gen_speed_rad_s / deck.gearbox_ratio
         pitch = tuple(float(v) for v in np.broadcast_to(np.asarray(initial_pitch, float), (3,)))
         ad = deck.raw.get("AeroDyn", {})
+
+        def flag(key, default):          # an AeroDyn switch as the deck sets it
+            v = ad.get(key, default)
+            return v if isinstance(v, bool) else str(v).strip('"').lower() in ("true", "t", "1")
+
         if unsteady_airfoil is None:
             unsteady_airfoil = int(ad.get("UA_Mod", ad.get("UAMod", 0)) or 0) > 0
         ua_on = el.ua_on.astype(float)
@@ -433,7 +439,10 @@ class BEMAero(Block):
             initial_wind_m_s=initial_wind, initial_rotor_speed_rad_s=initial_rotor_speed,
             initial_pitch_rad=pitch, initial_yaw_error_rad=initial_yaw_error,
             unsteady_airfoil=bool(unsteady_airfoil), ua_coefficients=el.ua, ua_enabled=ua_on,
-            speed_of_sound_m_s=float(ad.get("SpdSound", 335.0) or 335.0))
+            speed_of_sound_m_s=float(ad.get("SpdSound", 335.0) or 335.0),
+            tip_loss=flag("TipLoss", True), hub_loss="aerodyn" if flag("HubLoss", True) else "off",
+            tangential_induction=flag("TanInd", True),
+            drag_in_axial_induction=flag("AIDrag", True), drag_in_tangential_induction=flag("TIDrag", True))
         kw.update(overrides)
         return cls(name, BEMAeroParams(**kw), connect=connect)
 
