@@ -25,6 +25,8 @@ def main() -> None:
     ap.add_argument("host", nargs="?", default="127.0.0.1")
     ap.add_argument("port", nargs="?", type=int, default=50000)
     ap.add_argument("--dt", type=float, default=0.01, help="controller interval [s]")
+    ap.add_argument("--connect-timeout", type=float, default=120.0,
+                    help="how long to wait for the simulator's first sample [s] (it compiles its plant first)")
     args = ap.parse_args()
     lib, discon_in = rosco_paths()
     work = Path(tempfile.mkdtemp(prefix="rosco_client_"))
@@ -37,7 +39,7 @@ def main() -> None:
 
     with redirect_fd_stdout(work / "rosco.log"):
         try:
-            n = client.serve(answer)
+            n = client.serve(answer, connect_timeout_s=args.connect_timeout)
         finally:
             ctrl.close()
             client.close()

@@ -51,8 +51,10 @@ def test_remote_bind_needs_flag(nrel5mw, tmp_path):
 @pytest.mark.parametrize("wind", [8.0, 16.0])
 def test_rosco_through_bridge_matches_in_process(wind, nrel5mw, tmp_path):
     port = _free_port()
+    # a fresh clone compiles the plant before the first sample: give the client time for it
     client = subprocess.Popen([sys.executable, str(REPO / "examples" / "udp_rosco_client.py"),
-                               "127.0.0.1", str(port)], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+                               "127.0.0.1", str(port), "--connect-timeout", "600"],
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     try:
         a = simulate(nrel5mw, f"udp://127.0.0.1:{port}", str(wind), 150.0, tmp_path / "udp", stats_from=100.0)
     finally:

@@ -258,6 +258,22 @@ def discon_sample(a, t, meas, out):
     return CALL_WARNED if fail > 0 else CALL_OK
 
 
+_COMPILED = False
+
+
+def _compile_calls() -> None:
+    """Compile (or load from the cache) both call paths now, not at the first call: a
+    controller behind a network bridge must answer its first samples in time."""
+    global _COMPILED
+    if _COMPILED:
+        return
+    from numba import types
+    arr_i, arr_f = types.Array(types.int64, 1, "C"), types.Array(types.float64, 1, "C")
+    discon_call.compile((arr_i, types.float64, types.float64, arr_f))
+    discon_sample.compile((arr_i, types.float64, arr_f, arr_f))
+    _COMPILED = True
+
+
 def _check_tables() -> None:
     names = [quantity(s.name) for s in MEASUREMENTS]
     if sorted(MEASUREMENT_RECORDS) != sorted(names):
@@ -731,6 +747,7 @@ class DisconController:
         a[A_LAST_MEAS] = address_of(self._last_meas)
         a[A_CLOCK] = CLOCK_GETTIME_ADDRESS
         a[A_TIMESPEC] = address_of(self._timespec)
+        _compile_calls()
 
     # ---------------------------------------------------------------- public API
     @property
