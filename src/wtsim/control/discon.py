@@ -39,9 +39,9 @@ import os
 import shutil
 import sys
 import tempfile
-import time
 import weakref
 from collections.abc import Callable, Iterator, Mapping
+from typing import NoReturn
 from pathlib import Path
 
 import numpy as np
@@ -811,12 +811,8 @@ class DisconController:
             raise ControllerError(f"{self._name()}: step() before start()")
         if self._finished or self._closed:
             raise ControllerError(f"{self._name()}: step() after the final call")
-        meas = self._check_meas(meas)
-        if out is None:
-            out = np.empty(N_CMD, dtype=np.float64)
-        elif out.shape != (N_CMD,) or out.dtype != np.float64:
-            raise ValueError(f"command vector must be float64 of shape ({N_CMD},)")
-        self.sample_result(discon_sample(self._args, float(t), meas, out), t)
+        out = self._command_vector(out)
+        self.sample_result(discon_sample(self._args, float(t), self._check_meas(meas), out), t)
         return out
 
     def sample_result(self, code: int, t: float) -> None:
@@ -832,8 +828,7 @@ class DisconController:
         if code == CALL_OK:
             return
         if code == CALL_REJECTED:
-            self._host_checks(t)                     # raises, naming the record
-            raise AssertionError("compiled and Python host-side checks disagree")
+            self._rejected(t)
         self._failure(fail, STATUS_TIME_STEP, t)
 
     def finish(self, t: float | None = None, meas: np.ndarray | None = None) -> None:
@@ -947,14 +942,23 @@ class DisconController:
     def _retrieve(self, out: np.ndarray | None) -> np.ndarray:
         """DLL -> host commands, as ServoDyn's Retrieve_avrSWAP / CheckDLLReturnValues
         (compiled: :func:`_swap_retrieve`); a rejected record is named by :meth:`_host_checks`."""
-        if out is None:
-            out = np.empty(N_CMD, dtype=np.float64)
-        elif out.shape != (N_CMD,) or out.dtype != np.float64:
-            raise ValueError(f"command vector must be float64 of shape ({N_CMD},)")
+        out = self._command_vector(out)
         if _swap_retrieve(self.swap, self._iv, out, self._hv, N_CMD):
-            self._host_checks(float(self._hv[3]))        # raises, naming the record
-            raise AssertionError("compiled and Python host-side checks disagree")
+            self._rejected(float(self._hv[3]))
         return out
+
+    @staticmethod
+    def _command_vector(out: np.ndarray | None) -> np.ndarray:
+        if out is None:
+            return np.empty(N_CMD, dtype=np.float64)
+        if out.shape != (N_CMD,) or out.dtype != np.float64:
+            raise ValueError(f"command vector must be float64 of shape ({N_CMD},)")
+        return out
+
+    def _rejected(self, t: float) -> NoReturn:
+        """The compiled read-back rejected a record: name it (ServoDyn's checks)."""
+        self._host_checks(t)                             # raises, naming the record
+        raise AssertionError("compiled and Python host-side checks disagree")
 
     def _read_log_channel_names(self) -> None:
         n = nint(self.swap.item(self._i_n_log))

@@ -1023,13 +1023,11 @@ def _rotor_eval(xind, u, p, y, write_y, work):
             if flag != 0:
                 n_abn += 1.0
             if write_y:
-                if alpha < -np.pi or alpha >= np.pi:
-                    alpha = (alpha + np.pi) % (2.0 * np.pi) - np.pi
                 i = oy + X * N + k
                 y[i] = fn
                 y[n3 + i] = fl
                 y[2 * n3 + i] = -hq * chord * W2 * cm
-                y[3 * n3 + i] = alpha
+                y[3 * n3 + i] = aw                      # alpha wrapped to [-pi, pi)
                 y[4 * n3 + i] = ui / Vx if abs(Vx) > 1e-3 else 0.0
                 y[5 * n3 + i] = cl
                 y[6 * n3 + i] = cd
