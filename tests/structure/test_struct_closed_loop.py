@@ -12,18 +12,24 @@ The blade torsion is locked as in the deck's ElastoDyn (``blade_torsion: elastod
 Known gaps, kept as strict expected failures (an improvement makes them fail, so the
 list stays true):
 
-* below rated wtsim converts a little more power than OpenFAST: at 8 m/s +3.0 % power and
-  +1.1 % rotor speed, at 11.4 m/s (ROSCO's peak shaving) +3.0 % power.  The BEM's unsteady
-  airfoil model (AeroDyn UA_Mod 3's output equations, as in the reference runs) took the
-  gap from +8.8 % / +2.9 %: in a steady state it caps the normal force of the DU sections
-  at C_nalpha/beta (alpha - alpha0), C_P at TSR 7.4 going from 0.486 (quasi-steady, as
-  CCBlade and HAWC2) to 0.461 (OpenFAST 0.449).  About 1 % of the rest is discretisation
-  (AeroDyn's 17 nodes with trapezoidal weights give C_P 0.456 with the same BEM);
+* below rated wtsim converts a little more power than OpenFAST.  With the BEM on the deck's
+  AeroDyn nodes (``aero: layout: aerodyn_nodes``, the loads mapped onto the structural
+  elements by :mod:`wtsim.dynamics.aero.blade_map`) 8 m/s is inside the limits (speed
+  +0.7 %, power +1.9 %); at 11.4 m/s (ROSCO's peak shaving) the power stays +2.2 % above
+  (limit 2 %).  The unsteady airfoil model (AeroDyn UA_Mod 3's output equations, as in the
+  reference runs) took the gap from +8.8 %: in a steady state it caps the normal force of
+  the DU sections at C_nalpha/beta (alpha - alpha0); the AeroDyn nodes took 1 % more
+  (C_P at TSR 7.4 with tilt: 0.455 against 0.461 on the 14 structural elements; OpenFAST
+  0.449).  What remains grows with the wind speed in OpenFAST's favour: its C_P at the same
+  TSR falls from 0.449 at 8 m/s to 0.445 at 10 m/s, wtsim's rises from 0.457 to 0.460;
 * at 20 m/s the tip deflection OoPDefl1 is 18 % above ElastoDyn's while the root moment
   is within 4 %: the deflection per root moment grows with pitch faster than in
-  ElastoDyn (16 m/s +10 %).  Not the modal truncation as such (3 blade modes of wtsim's
-  basis instead of 6 change it by < 0.1 %); ElastoDyn's fixed polynomial mode shapes and
-  its flap/edge coupling under pitch and structural twist remain the candidates;
+  OpenFAST (16 m/s +9 %).  Not the structural model: ElastoDyn's own assumed-mode statics
+  (deck mode shapes, twisted shape functions, centrifugal stiffening) under wtsim's loads
+  give the tip deflection of wtsim's model within 3 % at every pitch
+  (``test_struct_elastodyn_statics.py``), and 3 blade modes instead of 6 change it by
+  < 0.1 %.  So the difference is in the loads' spanwise distribution at high pitch (the
+  outboard sections near zero lift), which the reference does not resolve;
 * the tower's own aerodynamic drag (AeroDyn ``TwrAero``, on in the reference) is in the
   plant (:mod:`wtsim.dynamics.aero.tower_drag`); without it TwrBsMyt fell short by 7 % at
   16 m/s and 12.5 % at 20 m/s.
@@ -41,8 +47,8 @@ WINDS = (8.0, 11.4, 16.0, 20.0)
 CHECKS = {"RotSpeed": ("rel", 0.01), "GenPwr": ("rel", 0.02), "BldPitch1": ("abs", 0.5),
           "RotThrust": ("rel", 0.03), "TTDspFA": ("rel", 0.10), "OoPDefl1": ("rel", 0.10),
           "TwrBsMyt": ("rel", 0.10), "RootMyc1": ("rel", 0.10)}
-REGION2 = "below-rated power above OpenFAST's (BEM C_P 0.461 vs 0.449 at TSR 7.4), see module docstring"
-KNOWN = {(8.0, "RotSpeed"): REGION2, (8.0, "GenPwr"): REGION2, (11.4, "GenPwr"): REGION2,
+REGION2 = "power at 11.4 m/s (peak shaving) +2.2 % above OpenFAST's, see module docstring"
+KNOWN = {(11.4, "GenPwr"): REGION2,
          (20.0, "OoPDefl1"): "tip deflection per root moment above ElastoDyn's at high pitch, see module docstring"}
 
 
@@ -99,8 +105,9 @@ def test_flexible_plant_has_the_structural_channels(flexible_runs):
 def test_flexible_step_response_vs_openfast(nrel5mw, tmp_path):
     """Wind steps 10 -> 12 -> 14 -> 16 m/s: means of RotSpeed / GenPwr over the last 10 s of
     each step within 2 % / 3 %, peak rotor speed and peak thrust within 5 %.  At the 10 m/s
-    level (region 2) the known gap (module docstring) puts the power outside: there the
-    rotor speed is checked and the power asserted to stay what it is (+3 % .. +7 %)."""
+    level (region 2, started there) the known gap (module docstring) puts the power outside
+    (+3.6 %): there the rotor speed is checked and the power asserted to stay what it is
+    (+2 % .. +5 %)."""
     ref = np.genfromtxt(reference_file("openfast_nrel5mw_rosco_step_10-16.csv"), delimiter=",", names=True)
     res = simulate(nrel5mw, "rosco", str(reference_file("step_10-12-14-16_50s.wnd")), 200.0, tmp_path,
                    structure="linear")
@@ -117,7 +124,7 @@ def test_flexible_step_response_vs_openfast(nrel5mw, tmp_path):
         if a > 40:
             assert pw == pytest.approx(pwr, rel=0.03), (a, pw, pwr)
         else:
-            assert 0.03 < pw / pwr - 1 < 0.07, (a, pw, pwr)
+            assert 0.02 < pw / pwr - 1 < 0.05, (a, pw, pwr)
     after = t > 50
     assert res.channel("RotSpeed")[after].max() == pytest.approx(ref["RotSpeed_rpm"][tr > 50].max(), rel=0.05)
     assert res.channel("RotThrust")[after].max() == pytest.approx(ref["RotThrust_kN"][tr > 50].max(), rel=0.05)

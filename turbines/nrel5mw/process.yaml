@@ -10,7 +10,8 @@ simulation:
 
 aero:                              # report 4.2
   model: bem                       # bem (report 4.2) | rotor_effective (Cp table, reduced)
-  n_elements: 14
+  n_elements: 14                   # structural blade elements (flange + 13 lumped)
+  layout: aerodyn_nodes            # BEM at the deck's AeroDyn blade nodes | structural (one per element)
   dynamic_inflow: true
   oblique_model: schepers
 

@@ -223,7 +223,8 @@ def _with_bem_table(turbine):
     if key not in _BEM_TABLES:
         tsr = np.arange(2.0, 14.0 + 1e-9, 0.25)
         pitch = np.radians(np.arange(-2.0, 40.0 + 1e-9, 0.5))
-        _BEM_TABLES[key] = compute_cp_table(turbine, tsr, pitch)
+        spec = turbine.process.aero
+        _BEM_TABLES[key] = compute_cp_table(turbine, tsr, pitch, layout=spec.layout, n_elements=spec.n_elements)
     return dataclasses.replace(turbine, performance=_BEM_TABLES[key])
 
 
@@ -236,15 +237,30 @@ def _sensors(aero_model: str, flexible: bool, dt: float, seed: int, fx: dict) ->
     return (IdealSensors if aero_model == "rotor_effective" else IdealSensorsWithRootMoments)("sensors", par)
 
 
-def _structure(turbine, op, th0) -> Block:
+def _structure(turbine, op, th0) -> list[Block]:
     """The scheduled linear structural model (report 4.1) in place of the rigid drive train;
-    its working-point set is built once per turbine and cached on disk."""
+    its working-point set is built once per turbine and cached on disk.  With the BEM on the
+    deck's AeroDyn nodes (``aero: layout``) the two blade maps of
+    :mod:`wtsim.dynamics.aero.blade_map` carry the motions to the nodes and the loads back."""
     from wtsim.dynamics.structure.structure_block import LinearStructure
-    spec = turbine.process.structure
-    return LinearStructure.from_turbine(
+    spec, aspec = turbine.process.structure, turbine.process.aero
+    mapped = aspec.layout != "structural"
+    blocks: list[Block] = [LinearStructure.from_turbine(
         turbine, name="structure", initial_rotor_speed=op.rotor_speed_rad_s, initial_pitch=th0,
-        selection=spec.selection, n_blade_elements=turbine.process.aero.n_elements,
-        blade_torsion=spec.blade_torsion)
+        selection=spec.selection, n_blade_elements=aspec.n_elements,
+        blade_torsion=spec.blade_torsion, connect=_blade_map_connect("structure") if mapped else None)]
+    if mapped:
+        from wtsim.dynamics.aero.blade_map import blade_maps
+        from wtsim.dynamics.aero.bem_block import BEMAero
+        st = BEMAero.elements_from_turbine(turbine, aspec.n_elements, "structural")
+        el = BEMAero.elements_from_turbine(turbine, aspec.n_elements, aspec.layout)
+        blocks += blade_maps(st.span_m, st.width_m, el.span_m, el.width_m)
+    return blocks
+
+
+def _blade_map_connect(side: str) -> dict:
+    from wtsim.dynamics.aero.blade_map import AERO_CONNECT, STRUCTURE_CONNECT
+    return dict(STRUCTURE_CONNECT if side == "structure" else AERO_CONNECT)
 
 
 def _aero(turbine, model, wind_block, op, th0, flexible: bool = False) -> Block:
@@ -263,12 +279,14 @@ def _aero(turbine, model, wind_block, op, th0, flexible: bool = False) -> Block:
     yaw0 = 0.0
     if per_blade:
         yaw0 = float(wind_block.params.info.get("yaw_error_rad", 0.0)) if hasattr(wind_block.params, "info") else 0.0
+    connect = {"yaw_error_rad": "wind.wind_direction_rad"}
+    if flexible and spec.layout != "structural":
+        connect |= _blade_map_connect("aero")
     return cls.from_turbine(turbine, n_elements=spec.n_elements, initial_wind=op.wind_m_s,
                             initial_rotor_speed=op.rotor_speed_rad_s, initial_pitch=th0,
                             dynamic_inflow=spec.dynamic_inflow, oblique_model=spec.oblique_model,
-                            unsteady_airfoil=spec.unsteady_airfoil_flag(),
-                            initial_yaw_error=yaw0, nacelle_yaw_input=True,
-                            connect={"yaw_error_rad": "wind.wind_direction_rad"})
+                            unsteady_airfoil=spec.unsteady_airfoil_flag(), layout=spec.layout,
+                            initial_yaw_error=yaw0, nacelle_yaw_input=True, connect=connect)
 
 
 def _generator(turbine, op, fx, grid: str | None, model: str | None, devices: bool = False) -> list[Block]:
@@ -419,12 +437,12 @@ def build_plant(turbine: Turbine, wind: str | UniformWindParams, controller: str
     blocks: list[Block] = [
         wind_block,
         _aero(turbine, aero_model, wind_block, op, th0, flexible),
-        _structure(turbine, op, th0) if flexible else TwoMassDrivetrain("drivetrain", DrivetrainParams(
+        *(_structure(turbine, op, th0) if flexible else [TwoMassDrivetrain("drivetrain", DrivetrainParams(
             rotor_inertia_kg_m2=deck.rotor_inertia_kg_m2, gen_inertia_kg_m2=deck.gen_inertia_kg_m2,
             gearbox_ratio=deck.gearbox_ratio, shaft_stiffness_n_m_rad=deck.shaft_stiffness_n_m_rad,
             shaft_damping_n_m_s_rad=deck.shaft_damping_n_m_s_rad,
             initial_rotor_speed_rad_s=op.rotor_speed_rad_s,
-            initial_shaft_torque_n_m=op.aero_torque_n_m)),
+            initial_shaft_torque_n_m=op.aero_torque_n_m))]),
         RotorGravity("gravity", RotorGravityParams(
             rotor_mass_kg=deck.rotor_mass_kg, shaft_tilt_rad=deck.shaft_tilt_rad,
             gravity_m_s2=deck.gravity_m_s2)),

@@ -92,7 +92,7 @@ import numpy as np
 from wtsim.dynamics.structure.components import StructureData
 
 __all__ = ["Topology", "PhysicalModel", "build_topology", "assemble", "mean_aero_loads",
-           "equilibrium", "ROT", "TRANS", "FIXED", "ROTOR", "GEN"]
+           "aero_load_matrix", "equilibrium", "ROT", "TRANS", "FIXED", "ROTOR", "GEN"]
 
 ROT, TRANS = 0, 1
 FIXED, ROTOR, GEN = 0, 1, 2
@@ -770,24 +770,42 @@ def _outputs(topo, sd, omega, A, Bv, Bd, free, in_names, in_blade, in_slot, Ke):
 
 # ------------------------------------------------------------------ equilibrium
 def mean_aero_loads(turbine, wind_m_s: float, omega: float, pitch_rad: float, n_elements: int = 14,
-                    aero=None) -> dict:
-    """Mean element loads of one blade at (wind, rotor speed, pitch) from the steady BEM.
+                    aero=None, layout: str = "structural", load_map=None) -> dict:
+    """Mean element loads of one blade at (wind, rotor speed, pitch) from the steady BEM, on the
+    structural element layout (``n_elements``).
 
-    Uses :class:`wtsim.dynamics.aero.bem_block.BEMAero` (``structural`` layout with the
-    structural element count, quasi-steady induction, no tilt, no skew): the axisymmetric
-    equilibrium BEM of eq. 4.15.  ``aero``: an already built block (for speed)."""
+    Uses :class:`wtsim.dynamics.aero.bem_block.BEMAero` (quasi-steady induction, no tilt, no
+    skew): the axisymmetric equilibrium BEM of eq. 4.15.  ``layout``: where the BEM evaluates
+    the blade ("structural": on the structural elements; "aerodyn_nodes": on the deck's
+    AeroDyn nodes, the loads then mapped onto the elements as on line, see
+    :mod:`wtsim.dynamics.aero.blade_map`).  ``aero``: an already built block of that layout and
+    ``load_map`` its (n_elements x n_nodes) load matrix (for speed)."""
     from wtsim.dynamics.aero.bem_block import BEMAero
 
     if aero is None:
         aero = BEMAero.from_turbine(turbine, n_elements=n_elements, dynamic_inflow=False,
-                                    oblique_model="none", tilt_rad=0.0)
+                                    oblique_model="none", tilt_rad=0.0, layout=layout)
     u = aero.input_vector(max(float(wind_m_s), 0.0), max(float(omega), 0.0), float(pitch_rad))
     o = aero.evaluate(u)
     n = aero.params.n_elements
-    return {"normal": np.asarray(o["elem_normal_force_n_m"][:n], float),
-            "lead": np.asarray(o["elem_lead_force_n_m"][:n], float),
-            "moment": np.asarray(o["elem_pitch_moment_n"][:n], float),
-            "thrust": float(o["aero_thrust_n"]), "torque": float(o["aero_torque_n_m"])}
+    out = {k: np.asarray(o[name][:n], float) for k, name in
+           (("normal", "elem_normal_force_n_m"), ("lead", "elem_lead_force_n_m"), ("moment", "elem_pitch_moment_n"))}
+    if n != n_elements or load_map is not None:
+        if load_map is None:
+            load_map = aero_load_matrix(turbine, n_elements, layout)
+        out = {k: load_map @ v for k, v in out.items()}
+    return out | {"thrust": float(o["aero_thrust_n"]), "torque": float(o["aero_torque_n_m"])}
+
+
+def aero_load_matrix(turbine, n_elements: int, layout: str) -> np.ndarray:
+    """(n_elements x n_nodes) map of per-unit-span loads from the BEM's ``layout`` onto the
+    structural elements (:func:`wtsim.dynamics.aero.blade_map.load_matrix`)."""
+    from wtsim.dynamics.aero.blade_map import load_matrix
+    from wtsim.dynamics.aero.bem_block import BEMAero
+
+    st = BEMAero.elements_from_turbine(turbine, n_elements, "structural")
+    el = BEMAero.elements_from_turbine(turbine, n_elements, layout)
+    return load_matrix(st.span_m, st.width_m, el.span_m, el.width_m)
 
 
 def equilibrium(nr) -> np.ndarray:

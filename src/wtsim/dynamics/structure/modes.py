@@ -67,7 +67,7 @@ def modal_table(turbine, rpm: float = 0.0, pitch_deg: float = 0.0, generator: st
     pitch = np.radians(float(pitch_deg))
     loads = None
     if wind_m_s is not None:
-        loads = mean_aero_loads(tb, wind_m_s, omega, pitch, n_blade_elements)
+        loads = mean_aero_loads(tb, wind_m_s, omega, pitch, n_blade_elements, layout=tb.process.aero.layout)
     damp = component_damping(sd)
     pm = assemble(sd, omega, pitch, np.radians(azimuth_deg), loads=loads, damping=damp)
     nr_full = to_fixed_frame(pm)

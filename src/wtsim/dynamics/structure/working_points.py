@@ -71,7 +71,7 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from wtsim.dynamics.structure.assembly import assemble, equilibrium, mean_aero_loads
+from wtsim.dynamics.structure.assembly import aero_load_matrix, assemble, equilibrium, mean_aero_loads
 from wtsim.dynamics.structure.components import StructureData, structure_from_turbine
 from wtsim.dynamics.structure.mbc import blade_triples, to_fixed_frame
 from wtsim.dynamics.structure.reduction import (component_damping, discretise_zoh, reduce_model,
@@ -276,8 +276,9 @@ def build_working_points(turbine, points: list | None = None, dt: float | None =
     pts = list(points) if points is not None else default_working_points(turbine)
     _check_chain(pts)
     ua = turbine.process.aero.unsteady_airfoil_flag()     # mean loads as the closed loop's BEM makes them
+    layout = turbine.process.aero.layout
     options = dict(dt=dt, n_blade_modes=n_blade_modes, n_tower_modes=n_tower_modes, torque_source=torque_source,
-                   unsteady_airfoil=ua)
+                   unsteady_airfoil=ua, aero_layout=layout)
     key = _hash(sd, turbine, pts, options)
     path = cache_dir() / f"wps-{key}.npz"
     if cache and path.is_file():
@@ -288,9 +289,10 @@ def build_working_points(turbine, points: list | None = None, dt: float | None =
     from wtsim.dynamics.aero.bem_block import BEMAero
 
     aero = BEMAero.from_turbine(turbine, n_elements=sd.blade.n_elements, dynamic_inflow=False,
-                                oblique_model="none", tilt_rad=0.0, unsteady_airfoil=ua)
-    loads = [mean_aero_loads(turbine, p.wind_m_s, p.omega_rad_s, p.pitch_rad, sd.blade.n_elements, aero)
-             for p in pts]
+                                oblique_model="none", tilt_rad=0.0, unsteady_airfoil=ua, layout=layout)
+    lmap = aero_load_matrix(turbine, sd.blade.n_elements, layout) if layout != "structural" else None
+    loads = [mean_aero_loads(turbine, p.wind_m_s, p.omega_rad_s, p.pitch_rad, sd.blade.n_elements, aero,
+                             layout, lmap) for p in pts]
     damp = component_damping(sd)
     # common reduction basis: blades at the rated rotor speed, fine pitch; tower parked
     w_rat = max(p.omega_rad_s for p in pts)
