@@ -52,7 +52,8 @@ def test_load_map_keeps_force_moment_and_virtual_work(layouts):
 
 
 def test_blocks_map_three_signals_of_three_blades(layouts):
-    """The compiled kernel applies the matrix per signal and blade, as ``map`` does in Python."""
+    """The compiled kernel (two weights per node: a gather for the motions, the adjoint
+    scatter for the loads) applies the matrix per signal and blade, as ``map`` does in Python."""
     st, ad = layouts
     motion, loads = blade_maps(st.span_m, st.width_m, ad.span_m, ad.width_m)
     assert [s.size for s in motion.inputs] == [42] * 3 and [s.size for s in motion.outputs] == [54] * 3
@@ -73,10 +74,16 @@ def test_blocks_map_three_signals_of_three_blades(layouts):
 
 
 def test_map_params_are_checked():
-    with pytest.raises(ValueError, match="expected n_out x n_in"):
-        BladeMapParams(n_in=3, n_out=2, matrix=(1.0,) * 5)
+    ok = dict(struct_span_m=(1.0, 2.0, 3.0), struct_width_m=(1.0, 1.0, 1.0), node_span_m=(1.5,), node_width_m=(1.0,))
+    assert BladeLoadMap("m", BladeMapParams(**ok)).matrix().shape == (3, 1)
+    with pytest.raises(ValueError, match="struct_width_m has 2 values"):
+        BladeMapParams(**(ok | {"struct_width_m": (1.0, 1.0)}))
+    with pytest.raises(ValueError, match="must increase"):
+        BladeMapParams(**(ok | {"struct_span_m": (1.0, 3.0, 2.0)}))
     with pytest.raises(ValueError, match="finite"):
-        BladeLoadMap("m", BladeMapParams(n_in=1, n_out=1, matrix=(float("nan"),)))
+        BladeMapParams(**(ok | {"node_span_m": (float("nan"),)}))
+    with pytest.raises(ValueError, match="positive"):
+        BladeMapParams(**(ok | {"node_width_m": (0.0,)}))
 
 
 def test_mean_loads_on_the_aerodyn_nodes_are_mapped_onto_the_elements(nrel5mw):

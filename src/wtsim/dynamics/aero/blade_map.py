@@ -78,45 +78,76 @@ def load_matrix(struct_span_m, struct_width_m, node_span_m, node_width_m) -> np.
     return (T.T * wa[None, :]) / ws[:, None]
 
 
+def _bands(struct_span_m, node_span_m):
+    """Per aero node i: the structural interval j_i (nodes between load points j_i and j_i + 1,
+    or beyond the ends) and the two weights of :func:`interpolation_matrix`."""
+    src = np.asarray(struct_span_m, float)
+    T = interpolation_matrix(src, node_span_m)
+    j = np.clip(np.searchsorted(src, np.asarray(node_span_m, float), side="right") - 1, 0, src.size - 2)
+    rows = np.arange(len(node_span_m))
+    return j, T[rows, j], T[rows, j + 1]
+
+
 class BladeMapParams(Params):
-    n_in: int = Field(ge=1, le=500, description="points per blade on the input side [-]")
-    n_out: int = Field(ge=1, le=500, description="points per blade on the output side [-]")
-    matrix: tuple[float, ...] = Field(description="n_out x n_in map, row-major [-]")
+    struct_span_m: tuple[float, ...] = Field(min_length=2, description="structural load points, span from the root [m]")
+    struct_width_m: tuple[float, ...] = Field(min_length=2, description="structural element widths [m]")
+    node_span_m: tuple[float, ...] = Field(min_length=1, description="aero nodes, span from the root [m]")
+    node_width_m: tuple[float, ...] = Field(min_length=1, description="aero node integration widths [m]")
 
     @model_validator(mode="after")
-    def _size(self):
-        if len(self.matrix) != self.n_in * self.n_out:
-            raise ValueError(f"matrix has {len(self.matrix)} entries, expected n_out x n_in = "
-                             f"{self.n_out} x {self.n_in}")
-        if not np.all(np.isfinite(self.matrix)):
-            raise ValueError("matrix entries must be finite")
+    def _check(self):
+        if len(self.struct_width_m) != len(self.struct_span_m):
+            raise ValueError(f"struct_width_m has {len(self.struct_width_m)} values, struct_span_m "
+                             f"{len(self.struct_span_m)}")
+        if len(self.node_width_m) != len(self.node_span_m):
+            raise ValueError(f"node_width_m has {len(self.node_width_m)} values, node_span_m {len(self.node_span_m)}")
+        for name in ("struct_span_m", "struct_width_m", "node_span_m", "node_width_m"):
+            if not np.all(np.isfinite(getattr(self, name))):
+                raise ValueError(f"{name} must be finite")
+        if np.any(np.diff(self.struct_span_m) <= 0):
+            raise ValueError("struct_span_m must increase")
+        if min(self.struct_width_m) <= 0 or min(self.node_width_m) <= 0:
+            raise ValueError("element widths must be positive")
         return self
 
 
 @njit(cache=True)
 def blade_map_output(t, x, u, y, p):
-    """y[m, X, :] = M u[m, X, :] for the three signals m and the three blades X."""
-    ni = int(p[0])
-    no = int(p[1])
-    for m in range(3):
-        for X in range(3):
-            ui = (3 * m + X) * ni
-            yo = (3 * m + X) * no
-            for i in range(no):
-                acc = 0.0
-                row = 2 + i * ni
-                for j in range(ni):
-                    acc += p[row + j] * u[ui + j]
-                y[yo + i] = acc
+    """The map for the three signals m and the three blades X, with p = (mode, n_struct, n_node,
+    j_i, a_i, b_i for the nodes i): mode 0 (motion) gathers y_i = a_i u_j + b_i u_(j+1); mode 1
+    (loads) scatters y_j += a_i u_i, y_(j+1) += b_i u_i -- two multiplications per node."""
+    mode = p[0]
+    ns = int(p[1])
+    na = int(p[2])
+    oj, oa, ob = 3, 3 + na, 3 + 2 * na
+    if mode < 0.5:
+        for mx in range(9):
+            ui = mx * ns
+            yo = mx * na
+            for i in range(na):
+                j = int(p[oj + i])
+                y[yo + i] = p[oa + i] * u[ui + j] + p[ob + i] * u[ui + j + 1]
+    else:
+        for mx in range(9):
+            ui = mx * na
+            yo = mx * ns
+            for j in range(ns):
+                y[yo + j] = 0.0
+            for i in range(na):
+                j = int(p[oj + i])
+                f = u[ui + i]
+                y[yo + j] += p[oa + i] * f
+                y[yo + j + 1] += p[ob + i] * f
 
 
 class _BladeMap(Block):
-    """Three per-blade signals mapped by one constant matrix (see the module notes)."""
+    """Three per-blade signals mapped between the load points and the nodes (see the module notes)."""
 
     Params = BladeMapParams
     output_kernel = blade_map_output
     IN: tuple = ()
     OUT: tuple = ()
+    MODE = 0
 
     def __init__(self, name, params, rate: int = 1, connect: dict | None = None) -> None:
         if isinstance(params, BladeMapParams):          # signal sizes depend on the parameters
@@ -124,34 +155,51 @@ class _BladeMap(Block):
         super().__init__(name, params, rate, connect)
 
     @property
+    def _n(self) -> tuple[int, int]:
+        """(points per blade in, out)."""
+        ns, na = len(self.params.struct_span_m), len(self.params.node_span_m)
+        return (ns, na) if self.MODE == 0 else (na, ns)
+
+    @property
     def inputs(self):
-        n = 3 * self.params.n_in
+        n = 3 * self._n[0]
         return tuple(Signal(nm, unit, n, desc) for nm, unit, desc in self.IN)
 
     @property
     def outputs(self):
-        n = 3 * self.params.n_out
+        n = 3 * self._n[1]
         return tuple(Signal(nm, unit, n, desc) for nm, unit, desc in self.OUT)
 
     def n_inputs(self) -> int:
-        return 9 * self.params.n_in
+        return 9 * self._n[0]
 
     def n_outputs(self) -> int:
-        return 9 * self.params.n_out
+        return 9 * self._n[1]
+
+    def matrix(self) -> np.ndarray:
+        """The map as an (n_out x n_in) matrix per blade and signal."""
+        pr = self.params
+        if self.MODE == 0:
+            return interpolation_matrix(pr.struct_span_m, pr.node_span_m)
+        return load_matrix(pr.struct_span_m, pr.struct_width_m, pr.node_span_m, pr.node_width_m)
 
     def pack_params(self) -> np.ndarray:
-        p = self.params
-        return np.array([p.n_in, p.n_out, *p.matrix], dtype=np.float64)
+        pr = self.params
+        j, a, b = _bands(pr.struct_span_m, pr.node_span_m)
+        if self.MODE == 1:                      # the adjoint, per unit span of the elements
+            ws, wa = np.asarray(pr.struct_width_m), np.asarray(pr.node_width_m)
+            a, b = a * wa / ws[j], b * wa / ws[j + 1]
+        return np.concatenate([[self.MODE, len(pr.struct_span_m), len(pr.node_span_m)], j, a, b]).astype(np.float64)
 
     def map(self, values: np.ndarray) -> np.ndarray:
         """The map applied to one per-blade array (n_in,) or (..., n_in) in Python (tests, set-up)."""
-        M = np.asarray(self.params.matrix, float).reshape(self.params.n_out, self.params.n_in)
-        return np.asarray(values, float) @ M.T
+        return np.asarray(values, float) @ self.matrix().T
 
 
 class BladeMotionMap(_BladeMap):
     """Structural element speeds and setting angles -> the aero nodes (linear interpolation)."""
 
+    MODE = 0
     IN = (("elem_normal_speed_m_s", "m/s", "structural out-of-plane speed at the load points, downwind"),
           ("elem_lead_speed_m_s", "m/s", "structural speed at the load points in the direction of rotation"),
           ("elem_setting_angle_rad", "rad", "pitch + elastic torsion at the load points (to feather)"))
@@ -164,6 +212,7 @@ class BladeMotionMap(_BladeMap):
 class BladeLoadMap(_BladeMap):
     """Aero node loads -> the structural elements (the adjoint of the motion map)."""
 
+    MODE = 1
     IN = (("elem_normal_force_n_m", "N/m", "aerodynamic normal force per unit span at the aero nodes"),
           ("elem_lead_force_n_m", "N/m", "aerodynamic lead force per unit span at the aero nodes"),
           ("elem_pitch_moment_n", "N*m/m", "aerodynamic pitching moment per unit span at the aero nodes"))
@@ -185,8 +234,6 @@ AERO_CONNECT = {"elem_normal_speed_m_s": "aero_motion_map.node_normal_speed_m_s"
 def blade_maps(struct_span_m, struct_width_m, node_span_m, node_width_m) -> tuple[BladeMotionMap, BladeLoadMap]:
     """The two map blocks (named ``aero_motion_map`` and ``aero_load_map``) between the
     structural load points and the aero nodes (spans from the blade root [m], widths [m])."""
-    T = interpolation_matrix(struct_span_m, node_span_m)
-    L = load_matrix(struct_span_m, struct_width_m, node_span_m, node_width_m)
-    ns, na = len(struct_span_m), len(node_span_m)
-    return (BladeMotionMap("aero_motion_map", BladeMapParams(n_in=ns, n_out=na, matrix=tuple(T.ravel()))),
-            BladeLoadMap("aero_load_map", BladeMapParams(n_in=na, n_out=ns, matrix=tuple(L.ravel()))))
+    pr = BladeMapParams(struct_span_m=tuple(map(float, struct_span_m)), struct_width_m=tuple(map(float, struct_width_m)),
+                        node_span_m=tuple(map(float, node_span_m)), node_width_m=tuple(map(float, node_width_m)))
+    return BladeMotionMap("aero_motion_map", pr), BladeLoadMap("aero_load_map", pr)
