@@ -40,3 +40,11 @@ def steady_reference() -> dict[float, dict[str, float]]:
 def nrel5mw():
     from wtsim.model.turbine import load_turbine
     return load_turbine("nrel5mw")
+
+
+@pytest.fixture(scope="session")
+def nrel5mw_aerodyn_nodes(nrel5mw):
+    """The NREL 5-MW with the BEM on the deck's AeroDyn blade nodes (``aero: layout:
+    aerodyn_nodes``): the aerodynamic discretisation of the OpenFAST reference runs."""
+    from wtsim.model.turbine import with_process
+    return with_process(nrel5mw, "aero", layout="aerodyn_nodes")

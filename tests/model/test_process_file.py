@@ -82,3 +82,21 @@ def test_deck_values(nrel5mw):
     assert d.gearbox_ratio == 97 and d.gen_efficiency == pytest.approx(0.944)
     assert d.hub_height_m == pytest.approx(90.0, abs=0.01)
     assert d.shaft_stiffness_n_m_rad == pytest.approx(8.67637e8)
+
+
+def test_with_process_replaces_one_section_and_validates_it(nrel5mw):
+    """Programmatic overrides of a process-file section go through the same schema: the
+    value is taken, an unknown key or an out-of-range value names the section and key."""
+    from wtsim.model.turbine import with_process
+
+    tb = with_process(nrel5mw, "aero", layout="aerodyn_nodes")
+    assert tb.process.aero.layout == "aerodyn_nodes" and nrel5mw.process.aero.layout == "structural"
+    assert tb.process.aero.n_elements == nrel5mw.process.aero.n_elements and tb.deck is nrel5mw.deck
+    with pytest.raises(ConfigError, match=r"aero\.layout"):
+        with_process(nrel5mw, "aero", layout="everywhere")
+    with pytest.raises(ConfigError, match=r"aero\.n_elments"):
+        with_process(nrel5mw, "aero", n_elments=12)
+    with pytest.raises(ConfigError, match=r"aero\.n_elements"):
+        with_process(nrel5mw, "aero", n_elements=2)
+    with pytest.raises(ConfigError, match="no such section"):
+        with_process(nrel5mw, "aerodynamics", layout="structural")

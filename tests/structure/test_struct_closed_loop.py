@@ -7,22 +7,27 @@ ROSCO 2.10.6, ElastoDyn 2 flap + 1 edge per blade, tower 2 FA + 2 SS; means of t
 last 30 s of 150 s) and openfast_nrel5mw_rosco_step_10-16.csv (step wind
 10 -> 12 -> 14 -> 16 m/s).  The tolerances are the structure issue's: rotor speed 1 %,
 power 2 %, pitch 0.5 deg, RotThrust 3 %, TTDspFA / OoPDefl1 / TwrBsMyt / RootMyc1 10 %.
-The blade torsion is locked as in the deck's ElastoDyn (``blade_torsion: elastodyn``).
+Like for like with the reference: the blade torsion is locked as in the deck's ElastoDyn
+(``blade_torsion: elastodyn``, the default) and the BEM evaluates the deck's AeroDyn blade
+nodes (``aero: layout: aerodyn_nodes``; the default layout, one aero element per structural
+element, converts 1 % more power: at 8 m/s +3.1 % instead of +1.9 %).
 
 Known gaps, kept as strict expected failures (an improvement makes them fail, so the
 list stays true):
 
 * below rated wtsim converts a little more power than OpenFAST.  With the BEM on the deck's
-  AeroDyn nodes (``aero: layout: aerodyn_nodes``, the loads mapped onto the structural
-  elements by :mod:`wtsim.dynamics.aero.blade_map`) 8 m/s is inside the limits (speed
+  AeroDyn nodes (the loads mapped onto the structural elements by
+  :mod:`wtsim.dynamics.aero.blade_map`) 8 m/s is inside the limits (speed
   +0.7 %, power +1.9 %); at 11.4 m/s (ROSCO's peak shaving) the power stays +2.2 % above
   (limit 2 %).  The unsteady airfoil model (AeroDyn UA_Mod 3's output equations, as in the
   reference runs) took the gap from +8.8 %: in a steady state it caps the normal force of
   the DU sections at C_nalpha/beta (alpha - alpha0); the AeroDyn nodes took 1 % more
   (C_P at TSR 7.4 with tilt: 0.455 against 0.461 on the 14 structural elements; OpenFAST
-  0.449).  What remains grows with the wind speed in OpenFAST's favour: its C_P at the same
-  TSR falls from 0.449 at 8 m/s to 0.445 at 10 m/s, wtsim's rises from 0.457 to 0.460;
-* at 20 m/s the tip deflection OoPDefl1 is 18 % above ElastoDyn's while the root moment
+  0.449).  What remains grows with the wind speed: at the same TSR OpenFAST's C_P falls
+  from 0.451 at 6 m/s to 0.445 at 10 m/s, wtsim's rises from 0.455 to 0.460 (the
+  Prandtl-Glauert factor of the unsteady airfoil model, which AeroDyn's has too; without it
+  the rigid BEM's C_P is 0.451 at all three), so OpenFAST's fall has another cause;
+* at 20 m/s the tip deflection OoPDefl1 is 18 % above OpenFAST's while the root moment
   is within 4 %: the deflection per root moment grows with pitch faster than in
   OpenFAST (16 m/s +9 %).  Not the structural model: ElastoDyn's own assumed-mode statics
   (deck mode shapes, twisted shape functions, centrifugal stiffening) under wtsim's loads
@@ -49,14 +54,14 @@ CHECKS = {"RotSpeed": ("rel", 0.01), "GenPwr": ("rel", 0.02), "BldPitch1": ("abs
           "TwrBsMyt": ("rel", 0.10), "RootMyc1": ("rel", 0.10)}
 REGION2 = "power at 11.4 m/s (peak shaving) +2.2 % above OpenFAST's, see module docstring"
 KNOWN = {(11.4, "GenPwr"): REGION2,
-         (20.0, "OoPDefl1"): "tip deflection per root moment above ElastoDyn's at high pitch, see module docstring"}
+         (20.0, "OoPDefl1"): "tip deflection per root moment above OpenFAST's at high pitch (not the structural model), see module docstring"}
 
 
 @pytest.fixture(scope="module")
-def flexible_runs(nrel5mw, tmp_path_factory):
+def flexible_runs(nrel5mw_aerodyn_nodes, tmp_path_factory):
     out = {}
     for w in WINDS:
-        res = simulate(nrel5mw, "rosco", str(w), 150.0, tmp_path_factory.mktemp(f"flex{w:g}"),
+        res = simulate(nrel5mw_aerodyn_nodes, "rosco", str(w), 150.0, tmp_path_factory.mktemp(f"flex{w:g}"),
                        structure="linear")
         assert res.status == "completed", res.summary["error"]
         m = res.channel("Time") >= 120.0          # the reference's window: last 30 s
@@ -102,14 +107,14 @@ def test_flexible_plant_has_the_structural_channels(flexible_runs):
 
 
 @pytest.mark.slow
-def test_flexible_step_response_vs_openfast(nrel5mw, tmp_path):
+def test_flexible_step_response_vs_openfast(nrel5mw_aerodyn_nodes, tmp_path):
     """Wind steps 10 -> 12 -> 14 -> 16 m/s: means of RotSpeed / GenPwr over the last 10 s of
     each step within 2 % / 3 %, peak rotor speed and peak thrust within 5 %.  At the 10 m/s
     level (region 2, started there) the known gap (module docstring) puts the power outside
     (+3.6 %): there the rotor speed is checked and the power asserted to stay what it is
     (+2 % .. +5 %)."""
     ref = np.genfromtxt(reference_file("openfast_nrel5mw_rosco_step_10-16.csv"), delimiter=",", names=True)
-    res = simulate(nrel5mw, "rosco", str(reference_file("step_10-12-14-16_50s.wnd")), 200.0, tmp_path,
+    res = simulate(nrel5mw_aerodyn_nodes, "rosco", str(reference_file("step_10-12-14-16_50s.wnd")), 200.0, tmp_path,
                    structure="linear")
     assert res.status == "completed", res.summary["error"]
     t, tr = res.channel("Time"), ref["Time_s"]

@@ -11,7 +11,8 @@ simulation:
 aero:                              # report 4.2
   model: bem                       # bem (report 4.2) | rotor_effective (Cp table, reduced)
   n_elements: 14                   # structural blade elements (flange + 13 lumped)
-  layout: aerodyn_nodes            # BEM at the deck's AeroDyn blade nodes | structural (one per element)
+  layout: structural               # one aero element per structural element | aerodyn_nodes (the deck's
+                                   # AeroDyn nodes, like for like with OpenFAST: 1 % less C_P, 5 us more a step)
   dynamic_inflow: true
   oblique_model: schepers
 

@@ -87,10 +87,11 @@ class AeroSpec(Strict):
         "bem", description="bem: blade-element momentum with dynamic inflow and unsteady airfoils "
         "(report 4.2); rotor_effective: Cp/Ct/Cq table (reduced, fast)")
     n_elements: int = Field(14, ge=4, le=60, description="blade elements (flange + N-1 lumped) [-]")
-    layout: Literal["aerodyn_nodes", "structural"] = Field(
-        "aerodyn_nodes", description="where the BEM evaluates the blade: aerodyn_nodes: at the nodes of the "
-        "deck's AeroDyn blade file, as OpenFAST (the flexible structure gets the loads mapped onto its "
-        "elements, conserving force and moment); structural: one aero element per structural element (n_elements)")
+    layout: Literal["structural", "aerodyn_nodes"] = Field(
+        "structural", description="where the BEM evaluates the blade: structural: one aero element per "
+        "structural element (n_elements); aerodyn_nodes: at the nodes of the deck's AeroDyn blade file, as "
+        "OpenFAST (like for like with it, 1 % less C_P on the NREL 5-MW; 18 nodes cost 5 us more a step; the "
+        "flexible structure gets the loads mapped onto its elements, conserving force and moment)")
     dynamic_inflow: bool = Field(True, description="ECN differential-equation dynamic inflow (eq. 4.28)")
     oblique_model: Literal["glauert", "schepers"] = Field("schepers", description="skewed-wake induction variation")
     unsteady_airfoil: Literal["deck", "on", "off"] = Field(

@@ -6,6 +6,7 @@ under ``$WTSIM_TURBINES``).
 """
 from __future__ import annotations
 
+import dataclasses
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -75,3 +76,22 @@ def load_turbine(turbine: str | Path) -> Turbine:
     if np.degrees(perf.pitch_rad.max()) < proc.pitch_actuator.min_angle_deg:
         raise ConfigError(pf, "rotor_performance", "table pitch range lies below the actuator range")
     return Turbine(pf.resolve(), proc, deck, perf)
+
+
+def with_process(turbine: Turbine, section: str, **values) -> Turbine:
+    """``turbine`` with fields of one process-file section replaced, validated as the file
+    is (unknown keys and out-of-range values raise): e.g.
+    ``with_process(tb, "aero", layout="aerodyn_nodes")``."""
+    from pydantic import ValidationError
+
+    proc = turbine.process
+    sec = getattr(proc, section, None)
+    if sec is None or not hasattr(sec, "model_dump"):
+        raise ConfigError(turbine.process_file, section, "no such section in the process file")
+    try:
+        new = type(sec).model_validate(sec.model_dump() | values)
+    except ValidationError as e:
+        err = e.errors()[0]
+        key = ".".join([section, *map(str, err["loc"])])
+        raise ConfigError(turbine.process_file, key, err["msg"]) from None
+    return dataclasses.replace(turbine, process=proc.model_copy(update={section: new}))
