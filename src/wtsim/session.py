@@ -23,7 +23,7 @@ from wtsim.model.plant import build_plant
 from wtsim.model.turbine import Turbine, load_turbine
 from wtsim.sim.profile import block_costs_us
 from wtsim.sim.realtime import OverrunStop, RealtimeStats, run_realtime
-from wtsim.sim.runner import Recorder, Simulation, run_batch
+from wtsim.sim.runner import DiskRows, Recorder, Simulation, run_batch
 from wtsim.sim.scheduler import Diagram
 
 
@@ -79,7 +79,9 @@ def simulate(turbine: Turbine | str = "nrel5mw", controller: str = "builtin",
                            description=f"wtsim {__version__}: {turbine.process.name}, "
                                        f"{plant.controller_label}, wind {wind}")
     # small blocks in real time: each write stays far below one step's budget
-    rec = Recorder(diagram, channels, every=every, capacity=25 if realtime else 8192, sink=writer)
+    # the rows for the summary and the result live in a mapped scratch file, not in RAM
+    rows = DiskRows(out_dir, len(channels) + 1, int(round(tmax / plant.dt)) // every + 2)
+    rec = Recorder(diagram, channels, every=every, capacity=25 if realtime else 8192, sink=writer, keep=rows)
     sim = Simulation(diagram, rec)
     costs = block_costs_us(diagram)
     rt_stats = None

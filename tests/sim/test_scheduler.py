@@ -8,7 +8,7 @@ from numba import njit
 
 from wtsim.errors import WiringError
 from wtsim.sim.block import Block, Params, Signal
-from wtsim.sim.runner import Recorder, Simulation
+from wtsim.sim.runner import DiskRows, Recorder, Simulation
 from wtsim.sim.scheduler import Diagram
 from wtsim.io.channels import Channel
 
@@ -156,6 +156,37 @@ def test_recorder_without_keep_discards_flushed_rows():
     Simulation(d, rec).advance(10)
     rec.flush()
     assert rec.rows_flushed == 10 and rec.data().shape == (0, 2)
+
+
+def test_disk_rows_keep_what_memory_keeps_and_leave_no_file(tmp_path):
+    """The session's row store: a mapped scratch file, unlinked at once, that grows when a
+    run records more rows than expected -- the same rows as the in-memory recorder."""
+    def run(keep):
+        d = Diagram([Ramp("r", GainP()), Gain("g", GainP(gain=0.5)), Integrator("i", GainP())], 0.01)
+        rec = Recorder(d, [Channel("B", "-", "b"), Channel("C", "-", "c")], capacity=7, keep=keep)
+        Simulation(d, rec).advance(500)
+        return rec.data()
+
+    store = DiskRows(tmp_path, 3, 16)           # 16 expected, 500 recorded: grows five times
+    on_disk, in_memory = run(store), run(True)
+    assert on_disk.shape == in_memory.shape == (500, 3)
+    assert np.array_equal(np.asarray(on_disk), in_memory)
+    assert on_disk[-1, 1] == pytest.approx(0.5 * 499 * 0.01) and on_disk[-1, 0] == pytest.approx(4.99)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_session_result_rows_are_not_held_in_memory(tmp_path):
+    """simulate() returns the channels as a view of the mapped store (what the summary was
+    computed from), not a copy in RAM; the output file has the same rows."""
+    from wtsim.io.outfile import read_out
+    from wtsim.session import simulate
+
+    res = simulate("nrel5mw", "builtin", "8", 2.0, tmp_path, aero="rotor_effective")
+    assert isinstance(res.data.base, np.memmap) or isinstance(res.data, np.memmap)
+    assert res.data.shape[0] == 200 and res.channel("Time")[-1] == pytest.approx(1.99)
+    names, _, table = read_out(res.out_file)
+    assert np.allclose(table[:, names.index("GenPwr")], res.channel("GenPwr"), rtol=1e-6)
+    assert sorted(p.name for p in tmp_path.iterdir() if p.name.startswith(".wtsim-rows")) == []
 
 
 # ---------------------------------------------------------------- host requests

@@ -9,8 +9,12 @@ drive ``advance``; none of them plots.
 """
 from __future__ import annotations
 
+import os
+import tempfile
 import time
+import weakref
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -18,11 +22,51 @@ from wtsim.io.channels import Channel
 from wtsim.sim.scheduler import Diagram
 
 
+class DiskRows:
+    """The recorded rows of a run in a memory-mapped scratch file, so that a long run's
+    channels stay one addressable array without being held in RAM (two hours at 100 Hz
+    with 100 channels are 0.6 GB).  The file is unlinked as soon as it is mapped (POSIX):
+    nothing is left behind, and the mapping keeps the data until the array is dropped.
+    ``max_rows`` is the expected count; more rows double the file."""
+
+    def __init__(self, directory: str | Path, n_cols: int, max_rows: int) -> None:
+        self.directory = Path(directory)
+        self.n_cols = int(n_cols)
+        self.rows = 0
+        self._mm = self._map(max(16, int(max_rows)))
+
+    def _map(self, n_rows: int) -> np.ndarray:
+        fd, name = tempfile.mkstemp(prefix=".wtsim-rows-", dir=self.directory)
+        try:
+            os.ftruncate(fd, n_rows * self.n_cols * 8)
+            mm = np.memmap(name, dtype=np.float64, mode="r+", shape=(n_rows, self.n_cols))
+        finally:
+            os.close(fd)
+        try:
+            os.unlink(name)
+        except OSError:                 # (a platform that cannot unlink an open file)
+            weakref.finalize(mm, lambda n=name: os.path.exists(n) and os.unlink(n))
+        return mm
+
+    def append(self, block: np.ndarray) -> None:
+        n = block.shape[0]
+        if self.rows + n > self._mm.shape[0]:
+            grown = self._map(max(2 * self._mm.shape[0], self.rows + n))
+            grown[:self.rows] = self._mm[:self.rows]
+            self._mm = grown
+        self._mm[self.rows:self.rows + n] = block
+        self.rows += n
+
+    def array(self) -> np.ndarray:
+        return self._mm[:self.rows]
+
+
 class Recorder:
     """Preallocated record buffer, flushed in rows to a sink (e.g. an OutFileWriter).
 
-    ``keep``: also keep every row in memory for :meth:`data` (the run summary needs
-    it); without it and without a sink, flushed rows are discarded (benchmarks)."""
+    ``keep``: also keep every row for :meth:`data` (the run summary needs it): True in
+    memory, or a :class:`DiskRows` store; False: without a sink, flushed rows are
+    discarded (benchmarks)."""
 
     def __init__(self, diagram: Diagram, channels: list[Channel], every: int = 1,
                  capacity: int = 4096, sink=None, keep: bool = True) -> None:
@@ -58,7 +102,9 @@ class Recorder:
         block = np.empty((n, len(self.channels) + 1))
         block[:, 0] = k * self.dt
         block[:, 1:] = self.buf[:n, : len(self.channels)] * self.scale + self.offset
-        if self.keep:
+        if isinstance(self.keep, DiskRows):
+            self.keep.append(block)
+        elif self.keep:
             self._kept.append(block)
         if self.sink is not None:
             self.sink.append(block)
@@ -68,6 +114,8 @@ class Recorder:
     def data(self) -> np.ndarray:
         """Everything recorded so far (OpenFAST units), Time first."""
         self.flush()
+        if isinstance(self.keep, DiskRows):
+            return self.keep.array()
         if not self._kept:
             return np.zeros((0, len(self.names)))
         return np.concatenate(self._kept)
