@@ -155,3 +155,34 @@ def test_working_point_switches_cause_no_jumps(nrel5mw, tmp_path):
         for k in switches:
             win = np.r_[d[max(0, k - 100):k - 2], d[k + 1:k + 100]]
             assert d[k - 1] <= 3.0 * np.percentile(win, 95) + 1e-9, (c, t[k], d[k - 1], np.percentile(win, 95))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("event", ["emergency_stop", "grid_loss"])
+def test_flexible_stop_from_full_load_stays_physical(nrel5mw, tmp_path, event):
+    """An emergency stop at 16 m/s and a grid loss at 14 m/s with the flexible structure:
+    the blades feather at 8 deg/s from full load to a parked rotor.  The trajectory leaves
+    the working-point chain (high pitch at falling rotor speed); with the report's pair
+    selection (eqs. 4.25-4.27, the default) the start-up models take over by pitch once the
+    speed is below the partial-load range.  The chain coordinate that followed the rotor
+    speed at high pitch had the speed and the model pair drive each other unstable (rotor
+    speed 39 rpm, tip deflection 50 m, tower-base moment 1.2 GN m, 33x its mean).  Bounds: no
+    overspeed beyond 10 %; the tip deflection at most 2.5x, the tower-base moment and the
+    tower-top deflection at most 4x their full-load means (the thrust reverses within a
+    tower period: 2.5-2.7x here); the rotor at rest and feathered at the end."""
+    from wtsim.model.scenario import Command, Fault
+
+    wind, kw = ("16", dict(commands=(Command(at_s=30.0, command="emergency_stop"),))) if event == "emergency_stop" \
+        else ("14", dict(faults=(Fault(kind="grid_loss", at_s=30.0),)))
+    res = simulate(nrel5mw, "rosco", wind, 90.0, tmp_path, structure="linear", **kw)
+    assert res.status == "completed", res.summary["error"]
+    t = res.channel("Time")
+    before = (t > 20.0) & (t < 30.0)
+    after = t >= 30.0
+    rpm = res.channel("RotSpeed")
+    assert rpm[after].max() < 1.10 * 12.1
+    for c, k in (("OoPDefl1", 2.5), ("TwrBsMyt", 4.0), ("TTDspFA", 4.0)):
+        full = abs(res.channel(c)[before].mean())
+        assert np.abs(res.channel(c)[after]).max() < k * full, (c, np.abs(res.channel(c)[after]).max(), full)
+    assert abs(rpm[t > 85.0]).max() < 0.2
+    assert res.channel("BldPitch1")[-1] == pytest.approx(90.0, abs=0.5)

@@ -108,7 +108,10 @@ class StructureSpec(Strict):
         "rigid", description="rigid: stiff rotor and tower on a two-mass drive train (reduced); linear: the "
         "scheduled linear structural models of report 4.1 (flexible blades, tower, drive train; needs the BEM)")
     selection: Literal["continuous", "report"] = Field(
-        "continuous", description="working-point pair selection: continuous chain coordinate or eqs. 4.25-4.27")
+        "continuous", description="working-point pair selection: report: eqs. 4.25-4.27 (start-up and full-load "
+        "models by pitch, partial load by rotor speed); continuous: the same off the operating curve, and one "
+        "chain coordinate blended in rotor speed and pitch near it (no switch between the partial- and "
+        "full-load models where ROSCO's peak shaving holds pitch below rated speed)")
     blade_torsion: Literal["elastodyn", "beamdyn"] = Field(
         "elastodyn", description="elastodyn: no blade torsion, as the deck's ElastoDyn blade (like for like with "
         "OpenFAST); beamdyn: torsion springs from the BeamDyn blade's GJ (report 4.1.1)")

@@ -45,14 +45,21 @@ conditions leave the corner Omega < Omega_p1, theta <= theta_sl uncovered --
 it is assigned to the partial-load chain here).  It switches discontinuously
 where the actual trajectory leaves the chain (e.g. ROSCO's peak shaving: pitch
 above fine pitch below rated speed).  The default ``selection="continuous"``
-uses the chain coordinate
+keeps the report's rules off the operating curve -- pitched (1 deg above fine) below
+the partial-load speeds: the start-up models by pitch; at or above the first
+full-load pitch: the full-load models by pitch -- and near it, in the partial-load
+and region-2.5 corner, uses the chain coordinate
 
     xi = xi_Omega(Omega) + h Delta_full(theta) - (1 - h) Delta_startup(theta),
     h = clip((Omega - Omega_su) / (Omega_rated - Omega_su), 0, 1)
 
 (xi_Omega: fractional index along the rotor-speed chain, Delta: fractional
 index offsets along the pitch chains), which equals the report's weights on the
-chain itself and is continuous everywhere off it.
+chain itself and is continuous across the partial/full-load boundary.  The chain
+coordinate everywhere (an earlier version) made the pair follow the rotor speed at
+high pitch in a stop from full load (d xi / d Omega ~ 9 per rad/s at 45 deg): the
+speed and the pair drove each other unstable (emergency stop at 16 m/s: 39 rpm, tip
+deflection 50 m; ``test_flexible_stop_from_full_load_stays_physical``).
 
 Cache: the set is stored as ``.npz`` under ``$WTSIM_CACHE_DIR/structure`` (or
 ``~/.cache/wtsim/structure``), keyed by a SHA-256 hash of the structural data,
@@ -457,6 +464,9 @@ def _frac_index(x, vals, i0, i1):
     return float(i1)
 
 
+STARTUP_PITCH_MARGIN_RAD = 0.0174533   # 1 deg above fine pitch: pitched at low speed
+
+
 @njit(cache=True)
 def schedule_coordinate(omega, pitch, wp_omega, wp_pitch, n_su, n_pa, mode):
     """Fractional working-point index xi in [0, L-1] for (rotor speed, mean pitch)."""
@@ -472,6 +482,16 @@ def schedule_coordinate(omega, pitch, wp_omega, wp_pitch, n_su, n_pa, mode):
         if omega < om_f1 and pitch < th_f1:
             return _frac_index(omega, wp_omega, i_sl, i_pm)
         return _frac_index(pitch, wp_pitch, i_pm, L - 1)
+    # off the operating curve the report's rules (a stop from full load, a start-up still
+    # pitched): pitched at low speed the start-up models by pitch (eq. 4.25), above the first
+    # full-load pitch the full-load models by pitch (eq. 4.27).  The chain coordinate below
+    # would there follow the rotor speed at high pitch, and the speed and the model pair can
+    # drive each other unstable.  On the curve both give the same pair.
+    if n_pa > 0 and i_pm + 1 < L:
+        if omega < wp_omega[n_su] and pitch > wp_pitch[i_sl] + STARTUP_PITCH_MARGIN_RAD:
+            return _frac_index(pitch, wp_pitch, 0, i_sl)
+        if pitch >= wp_pitch[i_pm + 1]:
+            return _frac_index(pitch, wp_pitch, i_pm, L - 1)
     xi_om = _frac_index(omega, wp_omega, i_sl, i_pm)
     d_full = _frac_index(pitch, wp_pitch, i_pm, L - 1) - i_pm
     d_su = i_sl - _frac_index(pitch, wp_pitch, 0, i_sl)
