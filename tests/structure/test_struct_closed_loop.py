@@ -186,3 +186,10 @@ def test_flexible_stop_from_full_load_stays_physical(nrel5mw, tmp_path, event):
         assert np.abs(res.channel(c)[after]).max() < k * full, (c, np.abs(res.channel(c)[after]).max(), full)
     assert abs(rpm[t > 85.0]).max() < 0.2
     assert res.channel("BldPitch1")[-1] == pytest.approx(90.0, abs=0.5)
+    # parked on the shaft brake: the disc sticks (Coulomb friction with stiction, solved
+    # for the linear step); the regularised friction it replaces let the feathered rotor
+    # creep at 0.04 deg/s under its small aerodynamic torque
+    held = t > 80.0
+    assert res.channel("HSSBrTq")[held].min() > 0.0
+    az = np.unwrap(np.radians(res.channel("Azimuth")[held]))
+    assert abs(np.degrees(az[-1] - az[0])) < 0.05

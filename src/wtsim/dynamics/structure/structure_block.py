@@ -6,9 +6,9 @@ working points that surround the actual rotor speed and pitch, and replaces the
 rigid two-mass drive train (:mod:`.drivetrain`) in closed loop.  Per step
 (eqs. 4.21 and 4.24):
 
-    v_k      = aerodynamic element loads, HSS torque = generator torque +
-               brake torque tanh(omega_gen / eps) (Coulomb friction, regularised),
-               blade pitch angles
+    v_k      = aerodynamic element loads, HSS torque = generator torque (+ the
+               brake: Coulomb friction with stiction, solved exactly for the linear
+               step, :func:`_brake_step`), blade pitch angles
     eps_k    = T_v^-1(psi_k) v_k                     (demodulation, 3-term series)
     q^W_k+1  = F^W q^W_k + Gamma^W (eps_k - epsbar^W)       W = W_dn, W_up
     eta^W_k  = etabar^W + C^W q^W_k (+ D^W on the pitch inputs)
@@ -138,7 +138,6 @@ class LinearStructureParams(Params):
     initial_rotor_speed_rad_s: float = Field(1.2671, ge=0, le=10)
     initial_pitch_rad: float = Field(0.0, ge=-0.5, le=1.7)
     initial_azimuth_rad: float = 0.0
-    brake_creep_speed_rad_s: float = Field(1.0, gt=0, description="regularisation of the brake's Coulomb friction (HSS) [rad/s]")
     selection: Literal["continuous", "report"] = "continuous"
 
 
@@ -301,7 +300,7 @@ def structure_output(t, x, u, y, p):
 def structure_update(t, dt, x, u, p):
     n, m, nh = int(p[H_N]), int(p[H_M]), int(p[H_NH])
     L = int(p[H_L])
-    om0, og0 = x[3], x[4]
+    om0 = x[3]
     xi = _xi(om0, u, p)
     i_new, w_new = schedule_pair(xi, L)
     i_old = int(x[1])
@@ -333,9 +332,11 @@ def structure_update(t, dt, x, u, p):
     z[n + o] = u[o + 3]
     z[n + o + 1] = u[o + 4]
     z[n + o + 2] = u[o + 5]
-    # HSS torque: generator + regularised brake + the gearbox loss torque (LSS side, in
-    # the sense of rotation, as the rigid drive train's (Q_s - Q_loss)/N)
-    z[n + o + 3] = u[o + 1] + u[o + 2] * math.tanh(og0 / p[H_EPS]) + u[o + 6] / p[H_GEAR]
+    # HSS torque: generator + the gearbox loss torque (LSS side, in the sense of rotation, as
+    # the rigid drive train's (Q_s - Q_loss)/N); the brake is added after the step (below)
+    col = n + o + 3
+    z[col] = u[o + 1] + u[o + 6] / p[H_GEAR]
+    t_brake = abs(u[o + 2])
     z[n + o + 4] = u[o]
     nf = m - o - 5                     # tower element forces (fixed frame): aero drag (+ hydro)
     hyd = p[H_HYD] > 0.5
@@ -370,10 +371,60 @@ def structure_update(t, dt, x, u, p):
         for r in range(nh):
             hx[r] += p[oe + r]
     x[2] = w_new
+    if t_brake > 0.0:
+        _brake_step(x, p, i_new, w_new, col, t_brake)
     om1, og1 = _speed(x, p, w_new)
     x[3] = om1
     x[4] = og1
     x[0] = (x[0] + 0.5 * dt * (om0 + om1)) % (2.0 * np.pi)
+
+
+@njit(cache=True)
+def _brake_step(x, p, i0, w, col, t_brake):
+    """The shaft brake as Coulomb friction with stiction, exact for the linear step: the
+    generator speed at the end of the step without the brake, og, and its sensitivity to an
+    HSS torque held over the step, s = d og / d T (both models, blended), give the torque
+    that stops the generator within the step, T = -og / s.  If the brake can give it
+    (|T| <= T_brake) the disc sticks and the generator stands still; otherwise it slips with
+    T_brake against the motion.  The torque is then added to both models' states and held
+    outputs (all linear in the input)."""
+    n, m, nh = int(p[H_N]), int(p[H_M]), int(p[H_NH])
+    igs = int(p[H_IGS])
+    nz = n + m
+    h0 = X0 + 2 * n
+    og = 0.0
+    sens = 0.0
+    for side in range(2):
+        ww = (1.0 - w) if side == 0 else w
+        of = _offsets(p, i0 + side)
+        q = x[X0 + side * n:X0 + (side + 1) * n]
+        c_row = of[1] + igs * n
+        acc = p[of[5] + igs]
+        ds = 0.0
+        for j in range(n):
+            acc += p[c_row + j] * q[j]
+            ds += p[c_row + j] * p[of[0] + j * nz + col]
+        og += ww * acc
+        sens += ww * ds
+    if sens == 0.0:
+        return
+    tq = -og / sens
+    if tq > t_brake:
+        tq = t_brake
+    elif tq < -t_brake:
+        tq = -t_brake
+    for side in range(2):
+        of = _offsets(p, i0 + side)
+        q = x[X0 + side * n:X0 + (side + 1) * n]
+        hx = x[h0 + side * nh:h0 + (side + 1) * nh]
+        for r in range(nh):
+            row = of[3] + r * nz
+            acc = p[row + col]
+            for j in range(n):
+                acc += p[row + j] * p[of[0] + j * nz + col]
+            hx[r] += acc * tq
+        for j in range(n):
+            q[j] += p[of[0] + j * nz + col] * tq
 
 
 # ------------------------------------------------------------------ block
@@ -535,7 +586,6 @@ class LinearStructure(Block):
         head[H_NTI], head[H_NTO] = len(wps.input_triples), len(tro)
         head[H_DT] = wps.dt
         head[H_GEAR] = wps.meta["gearbox_ratio"]
-        head[H_EPS] = pr.brake_creep_speed_rad_s
         head[H_SEL] = 0 if pr.selection == "continuous" else 1
         head[H_NSU], head[H_NPA], head[H_NFU] = wps.n_startup, wps.n_partial, wps.n_full
         head[H_IRS] = direct.index(int(wps.output_index("rotor_speed")[0]))
