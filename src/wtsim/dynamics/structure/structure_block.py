@@ -98,9 +98,9 @@ from wtsim.sim.block import Block, Params, Signal
 __all__ = ["LinearStructureParams", "LinearStructure", "bench_structure_update"]
 
 # header of the packed parameter vector
-(H_L, H_N, H_M, H_ND, H_NH, H_NEL, H_NT, H_NTI, H_NTO, H_DT, H_GEAR, H_EPS, H_SEL, H_NSU, H_NPA, H_NFU,
+(H_L, H_N, H_M, H_ND, H_NH, H_NEL, H_NT, H_NTI, H_NTO, H_DT, H_GEAR, H_SEL, H_NSU, H_NPA, H_NFU,
  H_IRS, H_IGS, H_ILSS, H_NOUT, H_OFF_WPOM, H_OFF_WPTH, H_OFF_TRI, H_OFF_TRO, H_OFF_PCOL, H_OFF_WP,
- H_WPSIZE, H_HYD) = range(28)
+ H_WPSIZE, H_HYD) = range(27)
 HEADER = 32
 
 # block output names (in order) and the linear output they come from
