@@ -242,25 +242,17 @@ def _structure(turbine, op, th0) -> list[Block]:
     its working-point set is built once per turbine and cached on disk.  With the BEM on the
     deck's AeroDyn nodes (``aero: layout``) the two blade maps of
     :mod:`wtsim.dynamics.aero.blade_map` carry the motions to the nodes and the loads back."""
+    from wtsim.dynamics.aero.blade_map import STRUCTURE_CONNECT, blade_maps, turbine_layouts
     from wtsim.dynamics.structure.structure_block import LinearStructure
     spec, aspec = turbine.process.structure, turbine.process.aero
     mapped = aspec.layout != "structural"
     blocks: list[Block] = [LinearStructure.from_turbine(
         turbine, name="structure", initial_rotor_speed=op.rotor_speed_rad_s, initial_pitch=th0,
         selection=spec.selection, n_blade_elements=aspec.n_elements,
-        blade_torsion=spec.blade_torsion, connect=_blade_map_connect("structure") if mapped else None)]
+        blade_torsion=spec.blade_torsion, connect=dict(STRUCTURE_CONNECT) if mapped else None)]
     if mapped:
-        from wtsim.dynamics.aero.blade_map import blade_maps
-        from wtsim.dynamics.aero.bem_block import BEMAero
-        st = BEMAero.elements_from_turbine(turbine, aspec.n_elements, "structural")
-        el = BEMAero.elements_from_turbine(turbine, aspec.n_elements, aspec.layout)
-        blocks += blade_maps(st.span_m, st.width_m, el.span_m, el.width_m)
+        blocks += blade_maps(*turbine_layouts(turbine, aspec.n_elements, aspec.layout))
     return blocks
-
-
-def _blade_map_connect(side: str) -> dict:
-    from wtsim.dynamics.aero.blade_map import AERO_CONNECT, STRUCTURE_CONNECT
-    return dict(STRUCTURE_CONNECT if side == "structure" else AERO_CONNECT)
 
 
 def _aero(turbine, model, wind_block, op, th0, flexible: bool = False) -> Block:
@@ -281,7 +273,8 @@ def _aero(turbine, model, wind_block, op, th0, flexible: bool = False) -> Block:
         yaw0 = float(wind_block.params.info.get("yaw_error_rad", 0.0)) if hasattr(wind_block.params, "info") else 0.0
     connect = {"yaw_error_rad": "wind.wind_direction_rad"}
     if flexible and spec.layout != "structural":
-        connect |= _blade_map_connect("aero")
+        from wtsim.dynamics.aero.blade_map import AERO_CONNECT
+        connect |= AERO_CONNECT
     return cls.from_turbine(turbine, n_elements=spec.n_elements, initial_wind=op.wind_m_s,
                             initial_rotor_speed=op.rotor_speed_rad_s, initial_pitch=th0,
                             dynamic_inflow=spec.dynamic_inflow, oblique_model=spec.oblique_model,

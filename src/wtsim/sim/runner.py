@@ -69,7 +69,7 @@ class Recorder:
     discarded (benchmarks)."""
 
     def __init__(self, diagram: Diagram, channels: list[Channel], every: int = 1,
-                 capacity: int = 4096, sink=None, keep: bool = True) -> None:
+                 capacity: int = 4096, sink=None, keep: bool | DiskRows = True) -> None:
         self.channels = list(channels)
         self.every = int(every)
         self.dt = diagram.dt

@@ -3,7 +3,7 @@
 The report couples the aerodynamic conversion (section 4.2) and the structural dynamic
 system (section 4.1) element by element, one aero element per structural element.  An
 OpenFAST deck evaluates its aerodynamics at the nodes of its AeroDyn blade file instead
-(NREL 5-MW: 17 inner nodes, refined towards the tip) and maps the loads onto the
+(NREL 5-MW: 18 nodes inside the blade, refined towards the tip) and maps the loads onto the
 structure; evaluated on the 14 structural elements, the same BEM gives 1 % more power
 at TSR 7.4 (the steep tip-loss fall-off is integrated differently).  These two blocks
 let the BEM run on the deck's nodes (process ``aero: layout: aerodyn_nodes``) while the
@@ -45,8 +45,39 @@ from pydantic import Field, model_validator
 
 from wtsim.sim.block import Block, Params, Signal
 
-__all__ = ["interpolation_matrix", "load_matrix", "BladeMapParams", "BladeMotionMap", "BladeLoadMap", "blade_map_output",
-           "blade_maps"]
+__all__ = ["interpolation_matrix", "load_matrix", "turbine_layouts", "BladeMapParams", "BladeMotionMap",
+           "BladeLoadMap", "blade_map_output", "blade_maps"]
+
+
+def _bands(src_span_m, dst_span_m):
+    """Per destination point i: the source interval j_i (between points j_i and j_i + 1, the
+    end intervals extended beyond the ends) and the two linear-interpolation weights."""
+    src = np.asarray(src_span_m, float)
+    dst = np.asarray(dst_span_m, float)
+    if src.ndim != 1 or src.size < 2 or np.any(np.diff(src) <= 0):
+        raise ValueError("the source spans must be at least two increasing values")
+    j = np.clip(np.searchsorted(src, dst, side="right") - 1, 0, src.size - 2)
+    t = (dst - src[j]) / (src[j + 1] - src[j])
+    return j, 1.0 - t, t
+
+
+def _load_bands(struct_span_m, struct_width_m, node_span_m, node_width_m):
+    """The adjoint of :func:`_bands` per unit span: node i sends a_i f_i to element j_i and
+    b_i f_i to element j_i + 1 (a_i = (1 - t_i) w_i / W_j, b_i = t_i w_i / W_(j+1))."""
+    j, a, b = _bands(struct_span_m, node_span_m)
+    ws = np.asarray(struct_width_m, float)
+    wa = np.asarray(node_width_m, float)
+    if np.any(ws <= 0) or np.any(wa <= 0):
+        raise ValueError("element widths must be positive")
+    return j, a * wa / ws[j], b * wa / ws[j + 1]
+
+
+def _dense(j, a, b, n_cols, transpose=False):
+    rows = np.arange(j.size)
+    M = np.zeros((j.size, n_cols))
+    M[rows, j] = a
+    M[rows, j + 1] = b
+    return M.T if transpose else M
 
 
 def interpolation_matrix(src_span_m, dst_span_m) -> np.ndarray:
@@ -54,38 +85,26 @@ def interpolation_matrix(src_span_m, dst_span_m) -> np.ndarray:
     extrapolated linearly from the two end points beyond them (the tip node of an AeroDyn
     blade lies outboard of the last structural load point and moves more).  Each row sums
     to 1 and T reproduces every linear function of span exactly."""
-    src = np.asarray(src_span_m, float)
-    dst = np.asarray(dst_span_m, float)
-    if src.ndim != 1 or src.size < 2 or np.any(np.diff(src) <= 0):
-        raise ValueError("the source spans must be at least two increasing values")
-    T = np.zeros((dst.size, src.size))
-    for i, s in enumerate(dst):
-        j = int(np.clip(np.searchsorted(src, s, side="right") - 1, 0, src.size - 2))
-        t = (s - src[j]) / (src[j + 1] - src[j])
-        T[i, j], T[i, j + 1] = 1.0 - t, t
-    return T
+    return _dense(*_bands(src_span_m, dst_span_m), len(src_span_m))
 
 
 def load_matrix(struct_span_m, struct_width_m, node_span_m, node_width_m) -> np.ndarray:
     """L (n_struct x n_node): per-unit-span loads at the aero nodes -> per-unit-span loads of
     the structural elements, f_s = L f_a with L = diag(1/w_s) T^T diag(w_a) (the adjoint of
     :func:`interpolation_matrix` from the structure to the nodes)."""
-    T = interpolation_matrix(struct_span_m, node_span_m)
-    ws = np.asarray(struct_width_m, float)
-    wa = np.asarray(node_width_m, float)
-    if np.any(ws <= 0) or np.any(wa <= 0):
-        raise ValueError("element widths must be positive")
-    return (T.T * wa[None, :]) / ws[:, None]
+    return _dense(*_load_bands(struct_span_m, struct_width_m, node_span_m, node_width_m),
+                  len(struct_span_m), transpose=True)
 
 
-def _bands(struct_span_m, node_span_m):
-    """Per aero node i: the structural interval j_i (nodes between load points j_i and j_i + 1,
-    or beyond the ends) and the two weights of :func:`interpolation_matrix`."""
-    src = np.asarray(struct_span_m, float)
-    T = interpolation_matrix(src, node_span_m)
-    j = np.clip(np.searchsorted(src, np.asarray(node_span_m, float), side="right") - 1, 0, src.size - 2)
-    rows = np.arange(len(node_span_m))
-    return j, T[rows, j], T[rows, j + 1]
+def turbine_layouts(turbine, n_elements: int, layout: str):
+    """(structural spans, widths, node spans, widths) of ``turbine``'s blade: the structural
+    model's load points (the BEM's ``structural`` layout with ``n_elements``) and the BEM's
+    ``layout``, spans from the blade root [m]."""
+    from wtsim.dynamics.aero.bem_block import BEMAero
+
+    st = BEMAero.elements_from_turbine(turbine, n_elements, "structural")
+    el = BEMAero.elements_from_turbine(turbine, n_elements, layout)
+    return st.span_m, st.width_m, el.span_m, el.width_m
 
 
 class BladeMapParams(Params):
@@ -185,10 +204,10 @@ class _BladeMap(Block):
 
     def pack_params(self) -> np.ndarray:
         pr = self.params
-        j, a, b = _bands(pr.struct_span_m, pr.node_span_m)
-        if self.MODE == 1:                      # the adjoint, per unit span of the elements
-            ws, wa = np.asarray(pr.struct_width_m), np.asarray(pr.node_width_m)
-            a, b = a * wa / ws[j], b * wa / ws[j + 1]
+        if self.MODE == 0:
+            j, a, b = _bands(pr.struct_span_m, pr.node_span_m)
+        else:                                   # the adjoint, per unit span of the elements
+            j, a, b = _load_bands(pr.struct_span_m, pr.struct_width_m, pr.node_span_m, pr.node_width_m)
         return np.concatenate([[self.MODE, len(pr.struct_span_m), len(pr.node_span_m)], j, a, b]).astype(np.float64)
 
     def map(self, values: np.ndarray) -> np.ndarray:

@@ -790,7 +790,7 @@ def mean_aero_loads(turbine, wind_m_s: float, omega: float, pitch_rad: float, n_
     n = aero.params.n_elements
     out = {k: np.asarray(o[name][:n], float) for k, name in
            (("normal", "elem_normal_force_n_m"), ("lead", "elem_lead_force_n_m"), ("moment", "elem_pitch_moment_n"))}
-    if n != n_elements or load_map is not None:
+    if layout != "structural":
         if load_map is None:
             load_map = aero_load_matrix(turbine, n_elements, layout)
         out = {k: load_map @ v for k, v in out.items()}
@@ -800,12 +800,9 @@ def mean_aero_loads(turbine, wind_m_s: float, omega: float, pitch_rad: float, n_
 def aero_load_matrix(turbine, n_elements: int, layout: str) -> np.ndarray:
     """(n_elements x n_nodes) map of per-unit-span loads from the BEM's ``layout`` onto the
     structural elements (:func:`wtsim.dynamics.aero.blade_map.load_matrix`)."""
-    from wtsim.dynamics.aero.blade_map import load_matrix
-    from wtsim.dynamics.aero.bem_block import BEMAero
+    from wtsim.dynamics.aero.blade_map import load_matrix, turbine_layouts
 
-    st = BEMAero.elements_from_turbine(turbine, n_elements, "structural")
-    el = BEMAero.elements_from_turbine(turbine, n_elements, layout)
-    return load_matrix(st.span_m, st.width_m, el.span_m, el.width_m)
+    return load_matrix(*turbine_layouts(turbine, n_elements, layout))
 
 
 def equilibrium(nr) -> np.ndarray:

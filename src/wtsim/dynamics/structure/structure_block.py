@@ -392,20 +392,15 @@ def _brake_step(x, p, i0, w, col, t_brake):
     igs = int(p[H_IGS])
     nz = n + m
     h0 = X0 + 2 * n
-    og = 0.0
+    og = _speed(x, p, w)[1]
     sens = 0.0
     for side in range(2):
-        ww = (1.0 - w) if side == 0 else w
         of = _offsets(p, i0 + side)
-        q = x[X0 + side * n:X0 + (side + 1) * n]
         c_row = of[1] + igs * n
-        acc = p[of[5] + igs]
         ds = 0.0
         for j in range(n):
-            acc += p[c_row + j] * q[j]
             ds += p[c_row + j] * p[of[0] + j * nz + col]
-        og += ww * acc
-        sens += ww * ds
+        sens += ((1.0 - w) if side == 0 else w) * ds
     if sens == 0.0:
         return
     tq = -og / sens
