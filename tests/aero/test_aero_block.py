@@ -216,3 +216,59 @@ def test_structural_element_layout(nrel5mw):
 def test_benchmark_helper_runs(nrel5mw):
     us = bench_aero_update(n=400, turbine=nrel5mw)
     assert np.isfinite(us) and us > 0
+
+
+def _slice(block, name):
+    pos = 0
+    for s in block.inputs:
+        if s.name == name:
+            return slice(pos, pos + s.size)
+        pos += s.size
+    raise KeyError(name)
+
+
+def test_flexible_blade_inputs(nrel5mw):
+    """:class:`BEMAeroElasticHub` (the BEM on the flexible structure): at rest, straight and at
+    the pitch it is the rigid BEM; a setting angle is the pitch of the rigid BEM; an elastic
+    cone g tilts the element's normal flow to U cos(beta + g) and its thrust component by
+    cos(beta + g) -- without tilt exactly the rigid BEM in the wind U cos(beta + g) / cos beta,
+    with the thrust scaled by cos(beta + g) / cos beta; a structural speed v_n downwind is
+    the rigid BEM in the wind U - v_n / cos beta."""
+    from wtsim.dynamics.aero.bem_block import BEMAeroElasticHub
+
+    kw = dict(tilt_rad=0.0, unsteady_airfoil=False)
+    rigid = BEMAero.from_turbine(nrel5mw, **kw)
+    flex = BEMAeroElasticHub.from_turbine(nrel5mw, **kw)
+    beta = nrel5mw.deck.precone_rad
+    om, pitch, U = 12.1 * RPM, np.radians(4.0), 13.0
+
+    def both(uf, U_rigid, pitch_rigid):
+        a = rigid.evaluate(rigid.input_vector(U_rigid, om, pitch_rigid))
+        b = flex.evaluate(uf)
+        return a, b
+
+    names = ("elem_normal_force_n_m", "elem_lead_force_n_m", "aero_torque_n_m", "aero_thrust_n")
+    a, b = both(flex.input_vector(U, om, pitch), U, pitch)
+    for nm in names:
+        assert b[nm] == pytest.approx(a[nm], rel=1e-9, abs=1e-6), nm
+    # a setting angle 2 deg above the (unused) pitch input
+    uf = flex.input_vector(U, om, pitch)
+    uf[_slice(flex, "elem_setting_angle_rad")] += np.radians(2.0)
+    a, b = both(uf, U, pitch + np.radians(2.0))
+    for nm in names:
+        assert b[nm] == pytest.approx(a[nm], rel=1e-9, abs=1e-6), nm
+    # a uniform elastic cone of 0.1 rad downwind
+    g = 0.1
+    uf = flex.input_vector(U, om, pitch)
+    uf[_slice(flex, "elem_cone_angle_rad")] = g
+    a, b = both(uf, U * np.cos(beta + g) / np.cos(beta), pitch)
+    for nm in names[:3]:
+        assert b[nm] == pytest.approx(a[nm], rel=1e-7, abs=1e-6), nm
+    assert b["aero_thrust_n"] == pytest.approx(a["aero_thrust_n"] * np.cos(beta + g) / np.cos(beta), rel=1e-7)
+    assert b["aero_torque_n_m"] < rigid.evaluate(rigid.input_vector(U, om, pitch))["aero_torque_n_m"]
+    # a uniform structural speed of 0.5 m/s downwind
+    uf = flex.input_vector(U, om, pitch)
+    uf[_slice(flex, "elem_normal_speed_m_s")] = 0.5
+    a, b = both(uf, U - 0.5 / np.cos(beta), pitch)
+    for nm in names[:3]:
+        assert b[nm] == pytest.approx(a[nm], rel=1e-9, abs=1e-6), nm

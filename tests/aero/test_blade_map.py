@@ -51,26 +51,31 @@ def test_load_map_keeps_force_moment_and_virtual_work(layouts):
     assert u[2:-2] == pytest.approx(np.ones(st.span_m.size - 4), rel=0.2)
 
 
-def test_blocks_map_three_signals_of_three_blades(layouts):
+def test_blocks_map_their_signals_of_three_blades(layouts):
     """The compiled kernel (two weights per node: a gather for the motions, the adjoint
-    scatter for the loads) applies the matrix per signal and blade, as ``map`` does in Python."""
+    scatter for the loads) applies the matrix per signal and blade, as ``map`` does in Python:
+    four motion signals (normal and lead speed, setting and cone angle), three loads."""
     st, ad = layouts
     motion, loads = blade_maps(st.span_m, st.width_m, ad.span_m, ad.width_m)
-    assert [s.size for s in motion.inputs] == [42] * 3 and [s.size for s in motion.outputs] == [54] * 3
+    assert [s.size for s in motion.inputs] == [42] * 4 and [s.size for s in motion.outputs] == [54] * 4
+    assert [s.size for s in loads.inputs] == [54] * 3 and [s.size for s in loads.outputs] == [42] * 3
     assert loads.name == "aero_load_map" and set(loads.feedthrough) == {s.name for s in loads.inputs}
     rng = np.random.default_rng(7)
-    for blk, n_in in ((motion, 14), (loads, 18)):
-        u = rng.normal(size=9 * n_in)
+    for blk, n_sig, n_in in ((motion, 4, 14), (loads, 3, 18)):
+        u = rng.normal(size=3 * n_sig * n_in)
         y = np.zeros(blk.n_outputs())
         blade_map_output(0.0, np.zeros(0), u, y, blk.pack_params())
-        want = blk.map(u.reshape(9, n_in)).ravel()
+        want = blk.map(u.reshape(3 * n_sig, n_in)).ravel()
         assert y == pytest.approx(want, rel=1e-12, abs=1e-12)
-    # a setting angle that is the same everywhere (the pitch) reaches every node unchanged
-    u = np.zeros(9 * 14)
-    u[6 * 14:] = np.radians(7.0)
+    # a setting angle that is the same everywhere (the pitch) reaches every node unchanged,
+    # a cone angle linear in span is interpolated exactly
+    u = np.zeros(12 * 14)
+    u[6 * 14:9 * 14] = np.radians(7.0)
+    u[9 * 14:] = np.tile(1e-3 * st.span_m, 3)
     y = np.zeros(motion.n_outputs())
     blade_map_output(0.0, np.zeros(0), u, y, motion.pack_params())
-    assert y[6 * 18:] == pytest.approx(np.full(3 * 18, np.radians(7.0)))
+    assert y[6 * 18:9 * 18] == pytest.approx(np.full(3 * 18, np.radians(7.0)))
+    assert y[9 * 18:] == pytest.approx(np.tile(1e-3 * ad.span_m, 3), rel=1e-12)
 
 
 def test_map_params_are_checked():

@@ -1,6 +1,7 @@
 """The complete aeroelastic model in closed loop with ROSCO: the scheduled linear structure
 (flexible blades, tower, drive train; report 4.1) coupled with the BEM (report 4.2) through
-the element loads one way and the element speeds and setting angles the other.
+the element loads one way and the element speeds, setting angles and elastic cone angles the
+other.
 
 References: ../shared/reference/openfast_nrel5mw_rosco_steady.csv (OpenFAST v5.0.0 +
 ROSCO 2.10.6, ElastoDyn 2 flap + 1 edge per blade, tower 2 FA + 2 SS; means of the
@@ -12,29 +13,30 @@ Like for like with the reference: the blade torsion is locked as in the deck's E
 nodes (``aero: layout: aerodyn_nodes``; the default layout, one aero element per structural
 element, converts 1 % more power: at 8 m/s +3.1 % instead of +1.9 %).
 
+The flexible blade reaches the BEM as element speeds, setting angles and elastic cone
+angles (the bending slope tilts each element's normal flow, as AeroDyn orients its BEM by
+the deflected blade): the 4.4-5.7 m tip deflection around rated costs 0.4-0.7 % of the
+power and took 11.4 m/s from +2.2 % to +1.8 % and the 10 m/s step level from +3.6 % to
++2.8 %.  What is left of the region-2 difference grows with the wind speed: at the same
+TSR the rigid BEM's C_P rises from 0.455 at 6 m/s to 0.460 at 10 m/s, through the
+Prandtl-Glauert factor of the unsteady airfoil model's cap on the DU sections' normal force
+(C_nalpha/beta (alpha - alpha0), AeroDyn's ``Get_f_from_Lookup`` clips f at 1 the same way),
+while OpenFAST's falls from 0.451 to 0.445.
+
 Known gaps, kept as strict expected failures (an improvement makes them fail, so the
 list stays true):
 
-* below rated wtsim converts a little more power than OpenFAST.  With the BEM on the deck's
-  AeroDyn nodes (the loads mapped onto the structural elements by
-  :mod:`wtsim.dynamics.aero.blade_map`) 8 m/s is inside the limits (speed
-  +0.7 %, power +1.9 %); at 11.4 m/s (ROSCO's peak shaving) the power stays +2.2 % above
-  (limit 2 %).  The unsteady airfoil model (AeroDyn UA_Mod 3's output equations, as in the
-  reference runs) took the gap from +8.8 %: in a steady state it caps the normal force of
-  the DU sections at C_nalpha/beta (alpha - alpha0); the AeroDyn nodes took 1 % more
-  (C_P at TSR 7.4 with tilt: 0.455 against 0.461 on the 14 structural elements; OpenFAST
-  0.449).  What remains grows with the wind speed: at the same TSR OpenFAST's C_P falls
-  from 0.451 at 6 m/s to 0.445 at 10 m/s, wtsim's rises from 0.455 to 0.460 (the
-  Prandtl-Glauert factor of the unsteady airfoil model, which AeroDyn's has too; without it
-  the rigid BEM's C_P is 0.451 at all three), so OpenFAST's fall has another cause;
 * at 20 m/s the tip deflection OoPDefl1 is 18 % above OpenFAST's while the root moment
   is within 4 %: the deflection per root moment grows with pitch faster than in
   OpenFAST (16 m/s +9 %).  Not the structural model: ElastoDyn's own assumed-mode statics
   (deck mode shapes, twisted shape functions, centrifugal stiffening) under wtsim's loads
   give the tip deflection of wtsim's model within 3 % at every pitch
   (``test_struct_elastodyn_statics.py``), and 3 blade modes instead of 6 change it by
-  < 0.1 %.  So the difference is in the loads' spanwise distribution at high pitch (the
-  outboard sections near zero lift), which the reference does not resolve;
+  < 0.1 %.  So the difference is in the loads' spanwise distribution at high pitch, which
+  the reference does not resolve.  The unsteady airfoil model's steady cap on the DU
+  sections at mid-span (18-39 m: 10-15 % less lift than the static polar at 20 m/s) is
+  half of it: without the model OoPDefl1 is +8 % at 0.4 deg more pitch; AeroDyn's
+  UA_Mod 3 caps in the same way, so that is not the whole answer;
 * the tower's own aerodynamic drag (AeroDyn ``TwrAero``, on in the reference) is in the
   plant (:mod:`wtsim.dynamics.aero.tower_drag`); without it TwrBsMyt fell short by 7 % at
   16 m/s and 12.5 % at 20 m/s.
@@ -52,9 +54,8 @@ WINDS = (8.0, 11.4, 16.0, 20.0)
 CHECKS = {"RotSpeed": ("rel", 0.01), "GenPwr": ("rel", 0.02), "BldPitch1": ("abs", 0.5),
           "RotThrust": ("rel", 0.03), "TTDspFA": ("rel", 0.10), "OoPDefl1": ("rel", 0.10),
           "TwrBsMyt": ("rel", 0.10), "RootMyc1": ("rel", 0.10)}
-REGION2 = "power at 11.4 m/s (peak shaving) +2.2 % above OpenFAST's, see module docstring"
-KNOWN = {(11.4, "GenPwr"): REGION2,
-         (20.0, "OoPDefl1"): "tip deflection per root moment above OpenFAST's at high pitch (not the structural model), see module docstring"}
+KNOWN = {(20.0, "OoPDefl1"): "tip deflection per root moment above OpenFAST's at high pitch (not the structural model), "
+                             "see module docstring"}
 
 
 @pytest.fixture(scope="module")
@@ -109,10 +110,8 @@ def test_flexible_plant_has_the_structural_channels(flexible_runs):
 @pytest.mark.slow
 def test_flexible_step_response_vs_openfast(nrel5mw_aerodyn_nodes, tmp_path):
     """Wind steps 10 -> 12 -> 14 -> 16 m/s: means of RotSpeed / GenPwr over the last 10 s of
-    each step within 2 % / 3 %, peak rotor speed and peak thrust within 5 %.  At the 10 m/s
-    level (region 2, started there) the known gap (module docstring) puts the power outside
-    (+3.6 %): there the rotor speed is checked and the power asserted to stay what it is
-    (+2 % .. +5 %)."""
+    each step within 2 % / 3 %, peak rotor speed and peak thrust within 5 %.  (At the 10 m/s
+    level, region 2, the power is +2.8 %, see the module docstring.)"""
     ref = np.genfromtxt(reference_file("openfast_nrel5mw_rosco_step_10-16.csv"), delimiter=",", names=True)
     res = simulate(nrel5mw_aerodyn_nodes, "rosco", str(reference_file("step_10-12-14-16_50s.wnd")), 200.0, tmp_path,
                    structure="linear")
@@ -126,10 +125,7 @@ def test_flexible_step_response_vs_openfast(nrel5mw_aerodyn_nodes, tmp_path):
         sp, spr = mean(res.channel("RotSpeed"), t, a), mean(ref["RotSpeed_rpm"], tr, a)
         pw, pwr = mean(res.channel("GenPwr"), t, a), mean(ref["GenPwr_kW"], tr, a)
         assert sp == pytest.approx(spr, rel=0.02), (a, sp, spr)
-        if a > 40:
-            assert pw == pytest.approx(pwr, rel=0.03), (a, pw, pwr)
-        else:
-            assert 0.02 < pw / pwr - 1 < 0.05, (a, pw, pwr)
+        assert pw == pytest.approx(pwr, rel=0.03), (a, pw, pwr)
     after = t > 50
     assert res.channel("RotSpeed")[after].max() == pytest.approx(ref["RotSpeed_rpm"][tr > 50].max(), rel=0.05)
     assert res.channel("RotThrust")[after].max() == pytest.approx(ref["RotThrust_kN"][tr > 50].max(), rel=0.05)

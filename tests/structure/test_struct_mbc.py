@@ -97,4 +97,4 @@ def test_struct_gravity_is_a_constant_fixed_frame_load(rated):
     assert amp_sin == pytest.approx(static, rel=0.03)
     assert abs(eta[rows][mbc == 0][0]) < 0.01 * static
     triples = blade_triples(pm.output_blade, pm.output_slot, pm.output_names)
-    assert len(triples) == 3 * sd.blade.n_elements + 4            # element outputs + tip and root
+    assert len(triples) == 4 * sd.blade.n_elements + 4            # element outputs + tip and root

@@ -94,3 +94,26 @@ def test_struct_equilibrium_compliance_vs_openfast(nrel5mw, wind):
     ref_thrust = ref["RotThrust"] - 94.0           # RotThrust includes ~94 kN of rotor weight (README)
     assert myt / thrust == pytest.approx(ref["TwrBsMyt"] / ref_thrust, rel=0.10)
     assert myc / thrust == pytest.approx(ref["RootMyc1"] / ref_thrust, rel=0.10)
+
+
+@pytest.mark.parametrize("wind, pitch_deg", [(11.4, 0.0), (20.0, 17.05)])
+def test_struct_elastic_cone_angles_integrate_to_the_tip_deflection(nrel5mw, wind, pitch_deg):
+    """The elastic cone angles (``elem_cone_angle``, the bending slope of each element's bar
+    towards downwind, which the BEM adds to the precone) are the kinematics of the same
+    deflection as ``blade_tip_oop``: the tip deflection is the sum of the bar rotations times
+    the bar lengths (the element widths: S/2 at both ends, S between) plus the out-of-plane
+    shear of the translation springs (0.05 % of it here).  Each rotation is the full chain of
+    the blade's joints inboard of the bar, so the slope grows from root to tip."""
+    ref = steady_reference()[wind]
+    sd = structure_from_turbine(nrel5mw, blade_torsion="elastodyn")
+    om, th = ref["RotSpeed"] * np.pi / 30, np.radians(pitch_deg)
+    pm = assemble(sd, om, th, 0.0, loads=mean_aero_loads(nrel5mw, wind, om, th, sd.blade.n_elements))
+    nr = to_fixed_frame(pm)
+    eta = nr.Cq @ equilibrium(nr)
+    on = pm.output_names
+    sel = [i for i, nm in enumerate(on) if nm == "elem_cone_angle" and nr.output_mbc[i] == 0]
+    cone = eta[sel][np.argsort(nr.output_slot[sel])]
+    tip = eta[[i for i, nm in enumerate(on) if nm == "blade_tip_oop" and nr.output_mbc[i] == 0][0]]
+    assert cone.size == sd.blade.n_elements
+    assert np.all(np.diff(cone) >= -1e-9) and cone[-1] > 0.02
+    assert float(cone @ sd.blade.load_width_m) == pytest.approx(tip, rel=0.005)

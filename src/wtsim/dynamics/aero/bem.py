@@ -38,7 +38,15 @@ and the setting angle (pitch + elastic torsion) replaces the pitch in
 theta = twist + setting angle: inputs of :class:`BEMAeroElastic`, outputs of the
 structural model; without it (rigid blades) v_n = v_l = 0 and the setting angle
 is the pitch.  As in AeroDyn the tangential induction factor multiplies the whole
-leadwise flow, structural velocity included.  With a
+leadwise flow, structural velocity included.  The flexible blade's elastic cone g
+(its out-of-plane bending slope, downwind positive; a further input) cones each
+element by beta + g in V_x and in its thrust component, as AeroDyn orients the BEM
+of each node by the deflected blade (``BEM_Mod`` 1, the frame without sweep, pitch
+and twist): a blade bent 4.5 m downwind at the tip (10 m/s) converts 0.7 % less
+than the straight one.  The element radius stays the undeflected s cos beta (the
+bending shortening and the precone's radial shift of a 4.5 m tip deflection,
+-0.25 / +0.2 m, nearly cancel), and the element loads act on the structure along
+its undeflected directions (the linear model's loads).  With a
 positive yaw error the blade at psi_X = 0 (up) retreats from the lateral wind
 (u_tg = U sin delta > 0) and the skewed wake lies to the right (Psi_obl = +90 deg),
 so the 1P load phase reverses with the sign of delta.
@@ -800,10 +808,10 @@ def _rotor_eval(xind, u, p, y, write_y, work):
     psi = u[iu + 1]
     delta = u[iu + 5]
     elastic = p[P_ELASTIC] > 0.5
-    ie = iu + 6                       # elastic inputs: v_n (3N), v_l (3N), setting angle (3N)
+    ie = iu + 6                       # elastic inputs: v_n, v_l, setting angle, cone (3N each)
     delta_wind = delta                # the wind block's projection (per-blade winds are axial)
     if p[P_NACYAW] > 0.5:
-        delta = delta - u[ie + (9 * N if elastic else 0)]
+        delta = delta - u[ie + (12 * N if elastic else 0)]
     cb = math.cos(beta)
     sb = math.sin(beta)
     cdl = math.cos(delta)
@@ -881,10 +889,25 @@ def _rotor_eval(xind, u, p, y, write_y, work):
             ocl = oc + k * G
             ocd = ocl + NG
             ocm = ocd + NG
-            Vx = Uxa * cb - wr * sb
+            cbk = cb
+            sbk = sb
+            j = X * N + k
+            if elastic:
+                # elastic cone g: cos/sin(beta + g) by the angle sum, g by its series (|g| <= 0.5
+                # rad: error < 2e-5; the flap slope of a loaded blade is ~0.15 rad at the tip)
+                g = u[ie + 9 * N + j]
+                if g > 0.5:
+                    g = 0.5
+                elif g < -0.5:
+                    g = -0.5
+                g2 = g * g
+                cg = 1.0 - g2 * (0.5 - g2 * (1.0 / 24.0 - g2 / 720.0))
+                sg = g * (1.0 - g2 * (1.0 / 6.0 - g2 * (1.0 / 120.0 - g2 / 5040.0)))
+                cbk = cb * cg - sb * sg
+                sbk = sb * cg + cb * sg
+            Vx = Uxa * cbk - wr * sbk
             Vy = Om * rk - wt
             if elastic:
-                j = X * N + k
                 Vx -= u[ie + j]                   # the element moving downwind sees less wind
                 Vy += u[ie + 3 * N + j]           # moving with the rotation: more leadwise flow
                 theta = p[o_tw + k] + u[ie + 6 * N + j]
@@ -1015,7 +1038,7 @@ def _rotor_eval(xind, u, p, y, write_y, work):
                 elif ui > 0.4 * Vx:
                     flag = 1
             dsk = p[o_ds + k]
-            T += fn * cb * dsk
+            T += fn * cbk * dsk
             Q += fl * rk * dsk
             lev = p[o_sp + k] * dsk
             mop += fn * lev

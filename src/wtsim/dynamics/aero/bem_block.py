@@ -344,9 +344,9 @@ class BEMAero(Block):
             if w.size != 1:
                 raise ValueError("hub-wind block: give one wind speed")
         u = [w, [rotor_speed_rad_s, azimuth_rad], pitch, [yaw_error_rad]]
-        if self.elastic:      # blades at rest, setting angle = pitch
+        if self.elastic:      # blades at rest and straight, setting angle = pitch
             n = self.params.n_elements
-            u += [np.zeros(6 * n), np.repeat(pitch, n)]
+            u += [np.zeros(6 * n), np.repeat(pitch, n), np.zeros(3 * n)]
         if self.params.nacelle_yaw_input:
             u += [[0.0]]
         return np.concatenate(u).astype(float)
@@ -456,14 +456,14 @@ class BEMAeroPerBlade(BEMAero):
 
 
 class _ElasticInputs:
-    """Flexible-blade inputs (mixin): the element structural velocities and setting angles of
-    the structural model (:class:`~wtsim.dynamics.structure.structure_block.LinearStructure`,
+    """Flexible-blade inputs (mixin): the element structural velocities, setting angles and
+    elastic cone angles of the structural model (:class:`~wtsim.dynamics.structure.structure_block.LinearStructure`,
     same element layout and N) enter the relative flow and the angle of attack (eq. 4.34).
     ``blade_pitch_rad`` stays an input but is not used: the pitch comes with the setting
     angles."""
 
     elastic = True
-    _extra = ("elem_normal_speed_m_s", "elem_lead_speed_m_s", "elem_setting_angle_rad")
+    _extra = ("elem_normal_speed_m_s", "elem_lead_speed_m_s", "elem_setting_angle_rad", "elem_cone_angle_rad")
 
     def _extra_inputs(self) -> tuple:
         n3 = 3 * self.params.n_elements
@@ -471,6 +471,8 @@ class _ElasticInputs:
             Signal("elem_normal_speed_m_s", "m/s", n3, "structural element speed out of plane, downwind"),
             Signal("elem_lead_speed_m_s", "m/s", n3, "structural element speed in the direction of rotation"),
             Signal("elem_setting_angle_rad", "rad", n3, "pitch + elastic torsion at the element (to feather)"),
+            Signal("elem_cone_angle_rad", "rad", n3, "elastic cone of the element (out-of-plane bending slope, "
+                   "downwind), added to the precone"),
         )
 
 

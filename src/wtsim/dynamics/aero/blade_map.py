@@ -9,8 +9,8 @@ at TSR 7.4 (the steep tip-loss fall-off is integrated differently).  These two b
 let the BEM run on the deck's nodes (process ``aero: layout: aerodyn_nodes``) while the
 structural model keeps its element layout:
 
-* motion (structure -> aero): the element speeds and setting angles at the structural
-  load points s_j are interpolated linearly in span to the aero nodes s_i,
+* motion (structure -> aero): the element speeds, setting angles and elastic cone angles
+  at the structural load points s_j are interpolated linearly in span to the aero nodes s_i,
   v_i = sum_j T_ij v_j (T: linear interpolation, linear extrapolation beyond the end points);
 * loads (aero -> structure): the node forces F_i = f_i w_i (per-unit-span load times the
   node's integration width) are distributed with the transpose, F_j = sum_i T_ij F_i,
@@ -25,8 +25,9 @@ line-to-point load transfer (NWTC ``ModMesh_Mapping``, Sprague et al. 2014).
 Inputs / outputs, blade-major (blade 1 points 1..n, then blades 2 and 3):
 
 * :class:`BladeMotionMap`: ``elem_normal_speed_m_s``, ``elem_lead_speed_m_s``,
-  ``elem_setting_angle_rad`` (3 n_struct, of the structure) -> ``node_normal_speed_m_s``,
-  ``node_lead_speed_m_s``, ``node_setting_angle_rad`` (3 n_aero, to the BEM);
+  ``elem_setting_angle_rad``, ``elem_cone_angle_rad`` (3 n_struct, of the structure) ->
+  ``node_normal_speed_m_s``, ``node_lead_speed_m_s``, ``node_setting_angle_rad``,
+  ``node_cone_angle_rad`` (3 n_aero, to the BEM);
 * :class:`BladeLoadMap`: ``elem_normal_force_n_m``, ``elem_lead_force_n_m``,
   ``elem_pitch_moment_n`` (3 n_aero, of the BEM) -> ``struct_normal_force_n_m``,
   ``struct_lead_force_n_m``, ``struct_pitch_moment_n`` (3 n_struct, to the structure).
@@ -132,22 +133,23 @@ class BladeMapParams(Params):
 
 @njit(cache=True)
 def blade_map_output(t, x, u, y, p):
-    """The map for the three signals m and the three blades X, with p = (mode, n_struct, n_node,
-    j_i, a_i, b_i for the nodes i): mode 0 (motion) gathers y_i = a_i u_j + b_i u_(j+1); mode 1
-    (loads) scatters y_j += a_i u_i, y_(j+1) += b_i u_i -- two multiplications per node."""
+    """The map for the n_sig signals m and the three blades X, with p = (mode, n_struct, n_node,
+    n_sig, j_i, a_i, b_i for the nodes i): mode 0 (motion) gathers y_i = a_i u_j + b_i u_(j+1);
+    mode 1 (loads) scatters y_j += a_i u_i, y_(j+1) += b_i u_i -- two multiplications per node."""
     mode = p[0]
     ns = int(p[1])
     na = int(p[2])
-    oj, oa, ob = 3, 3 + na, 3 + 2 * na
+    nm = 3 * int(p[3])
+    oj, oa, ob = 4, 4 + na, 4 + 2 * na
     if mode < 0.5:
-        for mx in range(9):
+        for mx in range(nm):
             ui = mx * ns
             yo = mx * na
             for i in range(na):
                 j = int(p[oj + i])
                 y[yo + i] = p[oa + i] * u[ui + j] + p[ob + i] * u[ui + j + 1]
     else:
-        for mx in range(9):
+        for mx in range(nm):
             ui = mx * na
             yo = mx * ns
             for j in range(ns):
@@ -160,7 +162,7 @@ def blade_map_output(t, x, u, y, p):
 
 
 class _BladeMap(Block):
-    """Three per-blade signals mapped between the load points and the nodes (see the module notes)."""
+    """Per-blade signals (``IN`` -> ``OUT``) mapped between the load points and the nodes (see the module notes)."""
 
     Params = BladeMapParams
     output_kernel = blade_map_output
@@ -190,10 +192,10 @@ class _BladeMap(Block):
         return tuple(Signal(nm, unit, n, desc) for nm, unit, desc in self.OUT)
 
     def n_inputs(self) -> int:
-        return 9 * self._n[0]
+        return 3 * len(self.IN) * self._n[0]
 
     def n_outputs(self) -> int:
-        return 9 * self._n[1]
+        return 3 * len(self.OUT) * self._n[1]
 
     def matrix(self) -> np.ndarray:
         """The map as an (n_out x n_in) matrix per blade and signal."""
@@ -208,7 +210,8 @@ class _BladeMap(Block):
             j, a, b = _bands(pr.struct_span_m, pr.node_span_m)
         else:                                   # the adjoint, per unit span of the elements
             j, a, b = _load_bands(pr.struct_span_m, pr.struct_width_m, pr.node_span_m, pr.node_width_m)
-        return np.concatenate([[self.MODE, len(pr.struct_span_m), len(pr.node_span_m)], j, a, b]).astype(np.float64)
+        return np.concatenate([[self.MODE, len(pr.struct_span_m), len(pr.node_span_m), len(self.IN)], j, a,
+                               b]).astype(np.float64)
 
     def map(self, values: np.ndarray) -> np.ndarray:
         """The map applied to one per-blade array (n_in,) or (..., n_in) in Python (tests, set-up)."""
@@ -216,15 +219,17 @@ class _BladeMap(Block):
 
 
 class BladeMotionMap(_BladeMap):
-    """Structural element speeds and setting angles -> the aero nodes (linear interpolation)."""
+    """Structural element speeds, setting angles and elastic cone angles -> the aero nodes (linear interpolation)."""
 
     MODE = 0
     IN = (("elem_normal_speed_m_s", "m/s", "structural out-of-plane speed at the load points, downwind"),
           ("elem_lead_speed_m_s", "m/s", "structural speed at the load points in the direction of rotation"),
-          ("elem_setting_angle_rad", "rad", "pitch + elastic torsion at the load points (to feather)"))
+          ("elem_setting_angle_rad", "rad", "pitch + elastic torsion at the load points (to feather)"),
+          ("elem_cone_angle_rad", "rad", "elastic cone (out-of-plane bending slope) at the load points"))
     OUT = (("node_normal_speed_m_s", "m/s", "structural out-of-plane speed at the aero nodes, downwind"),
            ("node_lead_speed_m_s", "m/s", "structural speed at the aero nodes in the direction of rotation"),
-           ("node_setting_angle_rad", "rad", "pitch + elastic torsion at the aero nodes (to feather)"))
+           ("node_setting_angle_rad", "rad", "pitch + elastic torsion at the aero nodes (to feather)"),
+           ("node_cone_angle_rad", "rad", "elastic cone (out-of-plane bending slope) at the aero nodes"))
     feedthrough = frozenset(n for n, _, _ in IN)
 
 
@@ -247,7 +252,8 @@ STRUCTURE_CONNECT = {"elem_normal_force_n_m": "aero_load_map.struct_normal_force
                      "elem_pitch_moment_n": "aero_load_map.struct_pitch_moment_n"}
 AERO_CONNECT = {"elem_normal_speed_m_s": "aero_motion_map.node_normal_speed_m_s",
                 "elem_lead_speed_m_s": "aero_motion_map.node_lead_speed_m_s",
-                "elem_setting_angle_rad": "aero_motion_map.node_setting_angle_rad"}
+                "elem_setting_angle_rad": "aero_motion_map.node_setting_angle_rad",
+                "elem_cone_angle_rad": "aero_motion_map.node_cone_angle_rad"}
 
 
 def blade_maps(struct_span_m, struct_width_m, node_span_m, node_width_m) -> tuple[BladeMotionMap, BladeLoadMap]:

@@ -686,6 +686,17 @@ def _outputs(topo, sd, omega, A, Bv, Bd, free, in_names, in_blade, in_slot, Ke):
                     d[j] = 1.0
                     r = (cq, cv, ca, d)
                 add(name, r, b, e)
+    # elastic cone of the element's bar: its rotation towards e_n (about e_b x e_n = -e_t), the
+    # blade DOFs only (the tower-top tilt is a fraction of a degree, the yaw reaches the BEM as
+    # the yaw error); the BEM tilts the element's normal flow and thrust by precone + this angle
+    for b in range(3):
+        for e in range(nb):
+            k = pts_by[("load", b, e)]
+            cq, cv, ca, d = zero()
+            chain = topo.chain(topo.pt_body[k])
+            rot = (topo.kind[chain] == ROT) & (topo.blade[chain] == b) & ~topo.prescribed[chain]
+            cq[chain[rot]] = topo.axis[chain[rot]] @ (-topo.e_t[b])
+            add("elem_cone_angle", (cq, cv, ca, d), b, e)
     # tip deflections (blade DOFs only), OpenFAST OoPDefl (xc) and IPDefl (yc = -e_t)
     for b in range(3):
         k = pts_by[("tip", b, nb - 1)]

@@ -51,8 +51,9 @@ hydrodynamic loads of :mod:`wtsim.dynamics.hydro`); the two are summed.
 Outputs: ``elem_normal_speed_m_s``, ``elem_lead_speed_m_s`` (structural velocity
 of the element load points along the out-of-plane and the motion direction,
 rigid rotor rotation excluded) and ``elem_setting_angle_rad`` (pitch + elastic
-torsion, to feather; the BEM's theta = twist + setting angle) for the
-aerodynamics; ``rotor_speed_rad_s``, ``gen_speed_rad_s``, ``rotor_azimuth_rad``,
+torsion, to feather; the BEM's theta = twist + setting angle) and
+``elem_cone_angle_rad`` (the element's elastic out-of-plane slope, downwind: the BEM
+cones the element by precone + this angle) for the aerodynamics; ``rotor_speed_rad_s``, ``gen_speed_rad_s``, ``rotor_azimuth_rad``,
 ``lss_torque_n_m``, ``shaft_power_w`` (names of :mod:`.drivetrain`);
 ``tower_top_disp_fa_m`` / ``_ss_m`` (TTDspFA/SS), ``tower_top_acc_fa_m_s2`` /
 ``_ss_m_s2`` (YawBrTAxp/Ayp), ``blade_tip_oop_m`` / ``blade_tip_ip_m`` (3,
@@ -106,7 +107,8 @@ HEADER = 32
 # block output names (in order) and the linear output they come from
 _ELEM_OUT = (("elem_normal_speed_m_s", "elem_normal_speed", "m/s", "structural out-of-plane speed of the element load point, downwind"),
              ("elem_lead_speed_m_s", "elem_lead_speed", "m/s", "structural speed of the element load point in the direction of rotation"),
-             ("elem_setting_angle_rad", "elem_setting_angle", "rad", "pitch + elastic torsion at the element (to feather)"))
+             ("elem_setting_angle_rad", "elem_setting_angle", "rad", "pitch + elastic torsion at the element (to feather)"),
+             ("elem_cone_angle_rad", "elem_cone_angle", "rad", "elastic cone of the element: its bending slope out of plane, downwind"))
 _SCALAR_OUT = (("rotor_speed_rad_s", "rotor_speed", "rad/s", "rotor (LSS) speed"),
                ("gen_speed_rad_s", "gen_speed", "rad/s", "generator (HSS) speed"),
                ("rotor_azimuth_rad", None, "rad", "azimuth of blade 1, 0..2pi (0 = up)"),
