@@ -124,11 +124,15 @@ def test_hss_brake_failure_parked_rotor_turns(nrel5mw, tmp_path):
     t = r.channel("Time")
     assert np.array_equal(r.data[t < 10.0], ref.data[t < 10.0])
     assert np.all(r.channel("SupState") == 0)                               # brake commanded throughout
-    # kN m: the applied brake's pressure-limited torque once the rotor is at rest
-    assert np.abs(ref.channel("HSSBrTq")[t >= 15.0]).min() == pytest.approx(26.27, abs=0.01)
+    # held: the applied brake's friction balances the aerodynamic torque on the HSS (kN m),
+    # within its pressure-limited Coulomb level of 26.27 kN m, and the rotor does not creep
+    rest = t >= 15.0
+    assert ref.channel("HSSBrTq")[rest].mean() == pytest.approx(ref.channel("RtAeroMxh")[rest].mean() / 97.0, rel=0.1)
+    assert np.abs(ref.channel("HSSBrTq")[rest]).max() < 26.27
+    assert np.ptp(ref.channel("Azimuth")[rest]) < 0.5                       # deg
     assert np.all(r.channel("HSSBrTq")[t >= 10.0] == 0.0)
     assert np.all(r.channel("HSSBrOn")[t >= 10.0] == 0.0) and np.all(ref.channel("HSSBrOn")[t >= 2.0] == 1.0)
-    assert np.abs(ref.channel("RotSpeed")[t >= 15.0]).max() < 0.01             # rpm: held
+    assert np.abs(ref.channel("RotSpeed")[t >= 15.0]).max() < 0.1              # rpm: held (the shaft swings)
     aero = r.channel("RtAeroMxh")[t >= 30.0].mean()
     assert -20.0 < aero < -2.0                                              # kN m, parked and feathered
     spd = r.channel("RotSpeed")

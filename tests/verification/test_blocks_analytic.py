@@ -99,6 +99,65 @@ def test_drivetrain_spin_up_under_constant_torque():
     assert slope == pytest.approx(Q / J, rel=2e-3)
 
 
+def _braked(Q_aero, T_brake, w0, seconds, dt=0.01):
+    p = DrivetrainParams(**NREL, shaft_damping_n_m_s_rad=6.215e6, initial_rotor_speed_rad_s=w0,
+                         initial_shaft_torque_n_m=0.0)
+    src = source("src", [Signal("aero_torque_n_m", "N*m"), Signal("gen_torque_n_m", "N*m"),
+                         Signal("hss_brake_torque_n_m", "N*m"), Signal("gbx_loss_torque_n_m", "N*m")],
+                 [Q_aero, 0.0, T_brake, 0.0])
+    return run([src, TwoMassDrivetrain("dt", p)], dt, int(round(seconds / dt)),
+               [Channel("wr", "rad/s", "rotor_speed_rad_s"), Channel("wg", "rad/s", "gen_speed_rad_s"),
+                Channel("psi", "rad", "rotor_azimuth_rad"), Channel("Q", "N*m", "lss_torque_n_m")])
+
+
+def test_drivetrain_brake_stops_at_the_coulomb_rate_then_holds():
+    """Shaft brake of capacity T_b on the HSS, no other torque: while the disc slips the
+    coupled system decelerates at N T_b / J_total (Coulomb friction), so it stops after
+    Omega_0 J_total / (N T_b); then the disc sticks, the generator stands exactly still and
+    the rotor's shaft oscillation decays to rest -- no creep."""
+    T_b, w0 = 28116.2, 0.5                       # NREL 5-MW HSSBrTqF
+    data = _braked(0.0, T_b, w0, 40.0)
+    t, wr, wg = data[:, 0], data[:, 1], data[:, 2]
+    J = NREL["rotor_inertia_kg_m2"] + NREL["gen_inertia_kg_m2"] * 97.0 ** 2
+    t_stop = w0 * J / (97.0 * T_b)
+    slip = (t > 2.0) & (t < t_stop - 2.0)
+    assert np.polyfit(t[slip], wr[slip], 1)[0] == pytest.approx(-97.0 * T_b / J, rel=5e-3)
+    stopped = np.argmax(wg <= 0.0)
+    assert t[stopped] == pytest.approx(t_stop, abs=0.3)
+    assert np.all(wg[stopped:] == 0.0)
+    # the rotor swings on the shaft against the held generator (sqrt(k / J_r) = 4.7 rad/s,
+    # 1.7 % damping) about rest: no mean speed, decaying
+    early = (t > t_stop + 2.0) & (t < t_stop + 12.0)
+    late = t > t_stop + 22.0
+    assert abs(wr[early].mean()) < 0.05 * np.abs(wr[early]).max()
+    assert np.abs(wr[late]).max() < 0.6 * np.abs(wr[early]).max()
+    assert abs(data[late, 3].mean() - data[early, 3].mean()) < 1e-3          # no creep [rad]
+
+
+@pytest.mark.parametrize("fraction", [0.5, 1.5])
+def test_drivetrain_brake_holds_below_its_capacity_and_slips_above(fraction):
+    """A parked rotor under an aerodynamic torque Q: below the brake's capacity (Q < N T_b)
+    the disc sticks and the rotor stays put (the shaft takes Q); above it the disc slips and
+    the rotor accelerates at (Q - N T_b) / J_total.  (The regularised friction this replaced
+    let the rotor creep at a steady speed under any torque.)"""
+    T_b = 28116.2
+    Q = fraction * 97.0 * T_b
+    data = _braked(Q, T_b, 0.0, 60.0)
+    t, wr, psi, qs = data[:, 0], data[:, 1], data[:, 3], data[:, 4]
+    J = NREL["rotor_inertia_kg_m2"] + NREL["gen_inertia_kg_m2"] * 97.0 ** 2
+    if fraction < 1.0:
+        # the generator stands still; the rotor winds the shaft up to Q / k and swings about
+        # that angle (held-generator mode, 1.7 % damping) without drifting
+        assert np.all(data[:, 2] == 0.0)
+        a, b = (t > 20.0) & (t < 40.0), t >= 40.0
+        assert psi[a].mean() == pytest.approx(Q / NREL["shaft_stiffness_n_m_rad"], rel=0.05)
+        assert abs(psi[b].mean() - psi[a].mean()) < 0.02 * Q / NREL["shaft_stiffness_n_m_rad"]
+        assert qs[t > 20.0].mean() == pytest.approx(Q, rel=0.02)
+    else:
+        m = t > 10.0
+        assert np.polyfit(t[m], wr[m], 1)[0] == pytest.approx((Q - 97.0 * T_b) / J, rel=5e-3)
+
+
 # ---------------------------------------------------------------- generator
 def test_generator_lag_first_order_step():
     tau = 0.05

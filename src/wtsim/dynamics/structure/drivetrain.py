@@ -8,16 +8,23 @@ of ratio N (ElastoDyn's GBoxEff = 100 % for the NREL 5-MW)::
 
     d psi / dt      = Omega_r
     J_r dOmega_r/dt = Q_aero - Q_s
-    J_g dOmega_g/dt = (Q_s - Q_loss) / N - Q_gen - Q_brake tanh(Omega_g / eps)
+    J_g dOmega_g/dt = (Q_s - Q_loss) / N - Q_gen - T_b
     d phi / dt      = Omega_r - Omega_g / N
     Q_s             = k phi + c (Omega_r - Omega_g / N)
 
 phi is the shaft twist; Q_loss the gearbox loss torque (devices issue; 0 for
-OpenFAST's 100 % gearbox).  The shaft brake acts on the generator side as Coulomb
-friction regularised over eps (default 1 rad/s on the HSS; at standstill the
-rotor creeps at a small fraction of eps under the aerodynamic torque); the
-stick-slip friction state machine of the devices issue replaces it.  ElastoDyn's DTTorSpr/DTTorDmp give k and c.  Integrated
-with classical RK4 over each step, inputs held.
+OpenFAST's 100 % gearbox).  ElastoDyn's DTTorSpr/DTTorDmp give k and c.  Integrated with
+classical RK4 over each step, inputs held.
+
+The shaft brake T_b acts on the generator side as Coulomb friction with stiction, of
+capacity Q_brake (the input's magnitude), solved exactly for the step: the system is
+linear, so RK4's step is affine in a brake torque held over the step,
+x(T_b) = x(0) + T_b s (s: the step's response to a unit brake torque from rest).  The
+torque that stops the generator at the end of the step is T* = -Omega_g(0) / s_g; if the
+brake can give it (|T*| <= Q_brake) the disc sticks and the generator stands still,
+otherwise it slips with Q_brake against the motion (as the flexible structure's brake).
+A braked, feathered rotor holds under its aerodynamic torque instead of creeping (the
+friction regularised over 1 rad/s crept at a fraction of that).
 
 The linear state-space structure of the structural issue replaces this block.
 Reference: OpenFAST ElastoDyn (drivetrain DOF), Jonkman et al. 2009 (data).
@@ -40,41 +47,67 @@ class DrivetrainParams(Params):
     initial_rotor_speed_rad_s: float = Field(ge=0, le=10)
     initial_shaft_torque_n_m: float = Field(ge=-1e9, le=1e9)
     initial_azimuth_rad: float = 0.0
-    brake_creep_speed_rad_s: float = Field(1.0, gt=0, description="regularisation of the brake's Coulomb friction (HSS) [rad/s]")
 
 
 @njit(cache=True)
-def _rates(x, u, p, dx):
+def _rates(x, u, p, tb, dx):
+    """State derivatives with the brake torque ``tb`` (against positive generator speed)."""
     Jr, Jg, N, k, c = p[0], p[1], p[2], p[3], p[4]
     om_r = x[1]
     om_g = x[2]
     qs = k * x[3] + c * (om_r - om_g / N)
     dx[0] = om_r
     dx[1] = (u[0] - qs) / Jr
-    dx[2] = ((qs - u[3]) / N - u[1] - abs(u[2]) * np.tanh(om_g / p[5])) / Jg
+    dx[2] = ((qs - u[3]) / N - u[1] - tb) / Jg
     dx[3] = om_r - om_g / N
 
 
 @njit(cache=True)
-def drivetrain_update(t, dt, x, u, p):
+def _rk4(x, u, p, tb, dt, out):
+    """One classical RK4 step of the (linear) drive train from ``x`` into ``out``."""
     n = x.shape[0]
     k1 = np.empty(n)
     k2 = np.empty(n)
     k3 = np.empty(n)
     k4 = np.empty(n)
     xt = np.empty(n)
-    _rates(x, u, p, k1)
+    _rates(x, u, p, tb, k1)
     for i in range(n):
         xt[i] = x[i] + 0.5 * dt * k1[i]
-    _rates(xt, u, p, k2)
+    _rates(xt, u, p, tb, k2)
     for i in range(n):
         xt[i] = x[i] + 0.5 * dt * k2[i]
-    _rates(xt, u, p, k3)
+    _rates(xt, u, p, tb, k3)
     for i in range(n):
         xt[i] = x[i] + dt * k3[i]
-    _rates(xt, u, p, k4)
+    _rates(xt, u, p, tb, k4)
     for i in range(n):
-        x[i] += dt / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i])
+        out[i] = x[i] + dt / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i])
+
+
+@njit(cache=True)
+def drivetrain_update(t, dt, x, u, p):
+    n = x.shape[0]
+    xn = np.empty(n)
+    _rk4(x, u, p, 0.0, dt, xn)
+    t_cap = abs(u[2])
+    if t_cap > 0.0:
+        # response to a unit brake torque held over the step, from rest and without inputs
+        z = np.zeros(n)
+        zu = np.zeros(4)
+        sn = np.empty(n)
+        _rk4(z, zu, p, 1.0, dt, sn)
+        tq = -xn[2] / sn[2]                    # stops the generator at the end of the step
+        if tq > t_cap:
+            tq = t_cap
+        elif tq < -t_cap:
+            tq = -t_cap
+        for i in range(n):
+            xn[i] += tq * sn[i]
+        if tq > -t_cap and tq < t_cap:
+            xn[2] = 0.0                        # stuck (exact up to rounding)
+    for i in range(n):
+        x[i] = xn[i]
     x[0] = x[0] % (2 * np.pi)
 
 
@@ -118,8 +151,7 @@ class TwoMassDrivetrain(Block):
     def pack_params(self) -> np.ndarray:
         p = self.params
         return np.array([p.rotor_inertia_kg_m2, p.gen_inertia_kg_m2, p.gearbox_ratio,
-                         p.shaft_stiffness_n_m_rad, p.shaft_damping_n_m_s_rad,
-                         p.brake_creep_speed_rad_s])
+                         p.shaft_stiffness_n_m_rad, p.shaft_damping_n_m_s_rad])
 
     def initial_state(self) -> np.ndarray:
         p = self.params

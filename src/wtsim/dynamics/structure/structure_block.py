@@ -325,7 +325,7 @@ def structure_update(t, dt, x, u, p):
             i -= 1
         x[1] = float(i_new)
     # inputs (physical -> demodulated, eq. 4.21): element loads, pitch, HSS torque
-    # (generator + regularised brake), aerodynamic torque
+    # (generator and gearbox loss; the brake follows in _brake_step), aerodynamic torque
     z = np.empty(n + m)
     ne = int(p[H_NEL])
     o = 9 * ne
