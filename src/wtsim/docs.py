@@ -133,8 +133,8 @@ def controller_io_page() -> str:
         "",
         f"Besides the measurements above, the supervisor (`control/supervisor.py`, every "
         f"{every('supervisor')} s) reads these signals as they are (no sensor model): the grid "
-        "at the point of connection as a grid protection relay does, the protection trip and the "
-        "network operator's command.",
+        "at the point of connection as a grid protection relay does, the protection trip, the "
+        "converter's trip status and the network operator's command.",
         "",
         *sup_rows,
         "",

@@ -126,3 +126,26 @@ def test_grid_loss_trips_to_an_emergency_stop(nrel5mw, tmp_path):
     t2, st2 = r2.channel("Time"), r2.channel("SupState")
     assert float(t2[np.argmax(st2 == EMERGENCY)]) == pytest.approx(10.51)
     assert r2.channel("SupTrip")[-1] == 6.0
+
+
+@pytest.mark.parametrize("generator", ["torque_lag", "dfig_reduced"])
+def test_converter_trip_trips_to_an_emergency_stop(nrel5mw, tmp_path, generator):
+    """Converter trip at 10 s at 14 m/s: the generator torque goes, and the converter's trip
+    status makes the supervisor stop at once (trip code 8) -- the grid is still there, so
+    the grid relays see nothing.  The rotor is pitched to feather, braked and parked.
+    Without the status the torque-lag plant ran on in 'production' without torque, its speed
+    held by the pitch loop (no overspeed trip either).  With the DFIG the plant models the
+    trip as the loss of the converter's grid, so its relays see 0 pu, but the converter's
+    own trip comes first."""
+    r = simulate(nrel5mw, "builtin", "14", 40.0, tmp_path, faults=(Fault(kind="converter_trip", at_s=10.0),),
+                 generator=generator)
+    t, st, trip = r.channel("Time"), r.channel("SupState"), r.channel("SupTrip")
+    changes = [(float(t[j]), int(st[j])) for j in np.where(np.diff(st) != 0)[0] + 1]
+    assert changes[0] == (pytest.approx(10.01), EMERGENCY)
+    assert [c for _, c in changes] == [EMERGENCY, PARKED]
+    assert np.all(trip[t < 10.0] == 0.0) and np.all(trip[t >= 10.01 - 1e-9] == 8.0)
+    assert np.all(r.channel("GenTqCom")[t >= 10.01 - 1e-9] == 0.0)
+    assert r.channel("GenTq")[t >= 10.5].max() < 0.05 * r.channel("GenTq")[t < 10.0].mean()
+    spd = r.channel("RotSpeed")
+    assert spd.max() < 1.2 * 12.1 and spd[-1] < 0.5 * spd[t < 10.0].mean()
+    assert r.channel("BldPitch1")[-1] == pytest.approx(90.0)

@@ -58,7 +58,11 @@ Transitions:
   A grid fault in start-up, production or a normal stop makes an emergency stop
   (the generator cannot hold the rotor without the grid: fast pitch to feather,
   generator contactor open); parked, the trip is latched so that no start-up
-  begins before a reset.
+  begins before a reset;
+* an emergency stop on a converter fault (trip code 8): the converter's trip relay
+  (``converter_fault``, of :mod:`wtsim.dynamics.electric.converter_status`; scenario
+  fault ``converter_trip``) -- without the converter the generator makes no torque, so
+  the rotor must be stopped by pitch; parked, the trip is latched as a grid fault's.
 
 Every other trip stays latched (no automatic restart) until ``reset`` and then
 ``start``; ``start`` from standby is accepted too, ``normal_stop`` in standby parks.  The state and the trip code are output channels (``SupState``,
@@ -77,7 +81,7 @@ from wtsim.sim.block import Block, Params, Signal
 PARKED, STARTUP, PRODUCTION, NORMAL_STOP, EMERGENCY, STANDBY = 0, 1, 2, 3, 4, 5
 STATE_NAMES = ("parked", "start-up", "production", "normal stop", "emergency stop", "standby")
 COMMAND_CODES = {"start": 1, "normal_stop": 2, "emergency_stop": 3, "reset": 4}
-TRIP_OVERSPEED, TRIP_HIGH_WIND, TRIP_GRID, TRIP_LOW_WIND = 1, 2, 6, 7
+TRIP_OVERSPEED, TRIP_HIGH_WIND, TRIP_GRID, TRIP_LOW_WIND, TRIP_CONVERTER = 1, 2, 6, 7, 8
 #: default low-voltage ride-through envelope: (time since the voltage fell below the
 #: last corner's level [s], voltage [pu]) corners (see the module docstring)
 LVRT_DEFAULT: tuple[tuple[float, float], ...] = ((0.0, 0.0), (0.15, 0.0), (0.15, 0.15), (0.625, 0.15), (3.0, 0.9))
@@ -258,7 +262,13 @@ def supervisor_update(t, dt, x, u, p):
     if state != PARKED and state != EMERGENCY and gen_speed > ovs:
         new = EMERGENCY
         x[4] = 1.0
-    if _grid_fault(dt, x, u[nc + N_MEAS + 2], u[nc + N_MEAS + 3], p, 12 + 2 * n):
+    if u[nc + N_MEAS + 2] > 0.5:          # the converter reports a trip
+        if state != PARKED and state != EMERGENCY and new != EMERGENCY:
+            new = EMERGENCY
+            x[4] = float(TRIP_CONVERTER)
+        elif state == PARKED and x[4] == 0.0:
+            x[4] = float(TRIP_CONVERTER)  # latched: no start-up before a reset
+    if _grid_fault(dt, x, u[nc + N_MEAS + 3], u[nc + N_MEAS + 4], p, 12 + 2 * n):
         if state != PARKED and state != EMERGENCY and new != EMERGENCY:
             new = EMERGENCY
             x[4] = float(TRIP_GRID)
@@ -333,13 +343,14 @@ class Supervisor(Block):
     inputs = FEEDBACK + MEASUREMENTS + (
         Signal("operator_command_code", "-", 1, "network operator command (edge-triggered)"),
         Signal("protection_trip_code", "-", 1, "device protection trip (0 none)"),
+        Signal("converter_fault", "-", 1, "the converter reports a trip (1)"),
         Signal("grid_voltage_pu", "-", 1, "grid voltage at the point of connection, per unit"),
         Signal("grid_frequency_hz", "Hz", 1, "grid frequency at the point of connection"),)
     outputs = COMMANDS + (
         Signal("supervisor_state", "-", 1, "0 parked, 1 start-up, 2 production, 3 normal stop, 4 emergency, "
                "5 standby"),
         Signal("trip_code", "-", 1, "0 none, 1 overspeed, 2 high wind, 3-5 device protection, 6 grid fault, "
-               "7 low wind"),
+               "7 low wind, 8 converter fault"),
     )
     states = (
         Signal("supervisor_state", "-", 1, "operating state"),

@@ -130,7 +130,8 @@ CHANNELS: tuple[Channel, ...] = (
     Channel("SupState", "-", "supervisor_state", 0, 1.0,
             "supervisor state: 0 parked, 1 start-up, 2 production, 3 normal stop, 4 emergency"),
     Channel("SupTrip", "-", "trip_code", 0, 1.0, "latched trip: 0 none, 1 overspeed, 2 high wind, "
-            "3 gearbox oil hot, 4 winding hot, 5 low oil pressure, 6 grid fault"),
+            "3 gearbox oil hot, 4 winding hot, 5 low oil pressure, 6 grid fault, 7 low wind, "
+            "8 converter fault"),
 )
 
 

@@ -80,7 +80,7 @@ def fault_parameters(faults, devices: bool = True) -> dict:
     sens.update(offset_value=[0.0] * N_MEAS, noise_std=[0.0] * N_MEAS)
     dev: dict[str, dict] = {"gbx_oil": {}, "gen_cooling": {}, "yaw": {"drive_motor_failure_at_s": [inf] * 3},
                             "hss_brake": {}, "pitch": {"drive_failure_at_s": [inf] * 3}}
-    trip = grid_loss = inf
+    trip = grid_loss = converter = inf
     for i, f in enumerate(faults):
         if f.kind == "pitch_stuck":
             pitch["stuck_at_s"][f.blade - 1] = min(pitch["stuck_at_s"][f.blade - 1], f.at_s)
@@ -99,6 +99,8 @@ def fault_parameters(faults, devices: bool = True) -> dict:
             trip = min(trip, f.at_s)
             if f.kind == "grid_loss":
                 grid_loss = min(grid_loss, f.at_s)
+            else:
+                converter = min(converter, f.at_s)
         elif f.kind in DEVICE_FAULT_KINDS:
             bad = device_fault_problem(f)
             if bad is not None:
@@ -121,7 +123,7 @@ def fault_parameters(faults, devices: bool = True) -> dict:
             raise ConfigError(None, f"faults.{i}.kind", f"unknown fault {f.kind!r}")
     dev = {b: {k: tuple(v) if isinstance(v, list) else v for k, v in d.items()} for b, d in dev.items()}
     return {"pitch": {k: tuple(v) for k, v in pitch.items()},
-            "sensors": {k: tuple(v) for k, v in sens.items()}, "trip_at_s": trip,
+            "sensors": {k: tuple(v) for k, v in sens.items()}, "trip_at_s": trip, "converter_trip_at_s": converter,
             "grid_loss_at_s": grid_loss, "devices": dev}
 
 
@@ -293,13 +295,15 @@ def _generator(turbine, op, fx, grid: str | None, model: str | None, devices: bo
     eta = deck.gen_efficiency
     if devices:
         eta = deck.gen_efficiency / proc.devices.gearbox.rated_efficiency
+    from wtsim.dynamics.electric.converter_status import ConverterStatus, ConverterStatusParams
     from wtsim.external.grid import Grid, GridParams, grid_params_from_spec
+    status = ConverterStatus("converter", ConverterStatusParams(trip_at_s=fx["converter_trip_at_s"]))
     if model == "torque_lag":
         if grid:
             raise ConfigError(None, "--grid", "grid events need the DFIG model (--generator dfig)")
         # the rigid grid, for the supervisor's grid protection; a grid loss takes its voltage
         f_n = proc.electrical.grid_frequency_hz if proc.electrical is not None else 50.0
-        return [Grid("grid", GridParams(nominal_frequency_hz=f_n, loss_at_s=fx["grid_loss_at_s"])),
+        return [Grid("grid", GridParams(nominal_frequency_hz=f_n, loss_at_s=fx["grid_loss_at_s"])), status,
                 GeneratorTorqueLag("generator", TorqueLagParams(
                     time_constant_s=proc.generator.torque_time_constant_s,
                     max_torque_n_m=proc.generator.max_torque_n_m, efficiency=min(eta, 1.0),
@@ -316,7 +320,7 @@ def _generator(turbine, op, fx, grid: str | None, model: str | None, devices: bo
     # grid loss, and a converter trip (the DFIG block has no trip input): the voltage is gone
     gp = grid_params_from_spec(grid or "", nominal_frequency_hz=spec.grid_frequency_hz)
     return [
-        Grid("grid", gp.model_copy(update={"loss_at_s": fx["trip_at_s"]})),
+        Grid("grid", gp.model_copy(update={"loss_at_s": fx["trip_at_s"]})), status,
         DFIGenerator("generator", derive_dfig_params(
             spec, max_torque_n_m=proc.generator.max_torque_n_m, initial_torque_n_m=op.gen_torque_n_m,
             initial_gen_speed_rad_s=op.rotor_speed_rad_s * deck.gearbox_ratio,

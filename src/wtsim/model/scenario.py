@@ -28,7 +28,8 @@ Faults (``kind``):
 * ``grid_loss``: the grid is lost, so the generator torque is zero and the
   contactor open; the grid voltage is 0, which the supervisor's grid protection
   sees (trip code 6, emergency stop after the ride-through time);
-* ``converter_trip``: the converter trips, so the generator torque is zero;
+* ``converter_trip``: the converter trips, so the generator torque is zero, and
+  reports the trip, which the supervisor answers with an emergency stop (trip code 8);
 
 Device faults act on the peripheral device models, so they need the devices in
 the plant (``devices: true`` or ``--devices``); ``device`` names what fails (see
