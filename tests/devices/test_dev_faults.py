@@ -130,6 +130,7 @@ def test_hss_brake_failure_parked_rotor_turns(nrel5mw, tmp_path):
     assert ref.channel("HSSBrTq")[rest].mean() == pytest.approx(ref.channel("RtAeroMxh")[rest].mean() / 97.0, rel=0.1)
     assert np.abs(ref.channel("HSSBrTq")[rest]).max() < 26.27
     assert np.ptp(ref.channel("Azimuth")[rest]) < 0.5                       # deg
+    assert np.all(ref.channel("GenSpeed")[rest] == 0.0)                     # the disc sticks
     assert np.all(r.channel("HSSBrTq")[t >= 10.0] == 0.0)
     assert np.all(r.channel("HSSBrOn")[t >= 10.0] == 0.0) and np.all(ref.channel("HSSBrOn")[t >= 2.0] == 1.0)
     assert np.abs(ref.channel("RotSpeed")[t >= 15.0]).max() < 0.1              # rpm: held (the shaft swings)

@@ -23,9 +23,13 @@ with the valve's switching time::
 
 The braking torque is Coulomb friction with stick (:func:`~wtsim.devices.friction.friction_torque`):
 while the disc slips it is T_c against the HSS rotation; stuck, it balances the
-HSS drive torque (shaft torque / N - generator torque) up to the stick level.  The
-output ``hss_brake_torque_n_m`` acts on the generator inertia (HSS) against the
-rotation; the heat Q_brk = T_brk |Omega| goes to the brake-disc thermal model.
+HSS drive torque (shaft torque / N - generator torque) up to the stick level.  That
+torque is the output ``hss_brake_torque_n_m`` (channel HSSBrTq); the heat Q_brk =
+T_brk |Omega| goes to the brake-disc thermal model.  The drive train (rigid or
+flexible) brakes the generator with ``hss_brake_available_torque_n_m``, the Coulomb
+torque T_c of the present pressure, and solves stick and slip itself, exactly for its
+step (the plant's connection ``BRAKE_CAPACITY``): so a held rotor's generator stands
+exactly still instead of following the one-step-old balance of this block.
 
 Faults (scenario files), each from a given time on (block parameters compared
 with ``t`` in the kernels):

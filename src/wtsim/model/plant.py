@@ -239,7 +239,13 @@ def _sensors(aero_model: str, flexible: bool, dt: float, seed: int, fx: dict) ->
     return (IdealSensors if aero_model == "rotor_effective" else IdealSensorsWithRootMoments)("sensors", par)
 
 
-def _structure(turbine, op, th0) -> list[Block]:
+#: with the devices, the drive train (rigid or flexible) brakes with the hydraulic brake's
+#: available Coulomb torque and solves the stick / slip itself, exactly for its step; the
+#: brake block's own friction torque is its report (HSSBrTq) and heat
+BRAKE_CAPACITY = {"hss_brake_torque_n_m": "hss_brake.hss_brake_available_torque_n_m"}
+
+
+def _structure(turbine, op, th0, devices: bool = False) -> list[Block]:
     """The scheduled linear structural model (report 4.1) in place of the rigid drive train;
     its working-point set is built once per turbine and cached on disk.  With the BEM on the
     deck's AeroDyn nodes (``aero: layout``) the two blade maps of
@@ -248,10 +254,11 @@ def _structure(turbine, op, th0) -> list[Block]:
     from wtsim.dynamics.structure.structure_block import LinearStructure
     spec, aspec = turbine.process.structure, turbine.process.aero
     mapped = aspec.layout != "structural"
+    connect = (dict(STRUCTURE_CONNECT) if mapped else {}) | (BRAKE_CAPACITY if devices else {})
     blocks: list[Block] = [LinearStructure.from_turbine(
         turbine, name="structure", initial_rotor_speed=op.rotor_speed_rad_s, initial_pitch=th0,
         selection=spec.selection, n_blade_elements=aspec.n_elements,
-        blade_torsion=spec.blade_torsion, connect=dict(STRUCTURE_CONNECT) if mapped else None)]
+        blade_torsion=spec.blade_torsion, connect=connect or None)]
     if mapped:
         blocks += blade_maps(*turbine_layouts(turbine, aspec.n_elements, aspec.layout))
     return blocks
@@ -434,12 +441,12 @@ def build_plant(turbine: Turbine, wind: str | UniformWindParams, controller: str
     blocks: list[Block] = [
         wind_block,
         _aero(turbine, aero_model, wind_block, op, th0, flexible),
-        *(_structure(turbine, op, th0) if flexible else [TwoMassDrivetrain("drivetrain", DrivetrainParams(
+        *(_structure(turbine, op, th0, devices) if flexible else [TwoMassDrivetrain("drivetrain", DrivetrainParams(
             rotor_inertia_kg_m2=deck.rotor_inertia_kg_m2, gen_inertia_kg_m2=deck.gen_inertia_kg_m2,
             gearbox_ratio=deck.gearbox_ratio, shaft_stiffness_n_m_rad=deck.shaft_stiffness_n_m_rad,
             shaft_damping_n_m_s_rad=deck.shaft_damping_n_m_s_rad,
             initial_rotor_speed_rad_s=op.rotor_speed_rad_s,
-            initial_shaft_torque_n_m=op.aero_torque_n_m))]),
+            initial_shaft_torque_n_m=op.aero_torque_n_m), connect=BRAKE_CAPACITY if devices else None)]),
         RotorGravity("gravity", RotorGravityParams(
             rotor_mass_kg=deck.rotor_mass_kg, shaft_tilt_rad=deck.shaft_tilt_rad,
             gravity_m_s2=deck.gravity_m_s2)),

@@ -23,6 +23,8 @@ x(T_b) = x(0) + T_b s (s: the step's response to a unit brake torque from rest).
 torque that stops the generator at the end of the step is T* = -Omega_g(0) / s_g; if the
 brake can give it (|T*| <= Q_brake) the disc sticks and the generator stands still,
 otherwise it slips with Q_brake against the motion (as the flexible structure's brake).
+With the devices in the plant Q_brake is the hydraulic brake's available Coulomb torque
+(:mod:`wtsim.devices.brake`).
 A braked, feathered rotor holds under its aerodynamic torque instead of creeping (the
 friction regularised over 1 rad/s crept at a fraction of that).
 
