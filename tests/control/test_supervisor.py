@@ -67,19 +67,34 @@ def test_overspeed_trip(nrel5mw, tmp_path):
 
 
 def test_start_up_from_parked(nrel5mw, tmp_path):
+    """Parked at 10 m/s -- rotor at rest, blades feathered, generator off, brake applied --
+    then ``start`` at 5 s: the brake releases, the blades pitch from feather at the start-up
+    rate, the rotor accelerates from standstill, and production begins at the generator's
+    minimum speed; it ends near the OpenFAST 10 m/s operating point (11.18 rpm, 3206 kW)."""
     res = simulate(nrel5mw, "rosco", "10", 120.0, tmp_path, initial_state="parked",
                    commands=(Command(at_s=5.0, command="start"),))
     st = _states(res)
     assert st[0] == (pytest.approx(5.01), STARTUP) and st[1][1] == PRODUCTION
     t = res.channel("Time")
-    assert res.channel("HSSBrTq")[t < 5.0].min() == pytest.approx(28.1162)   # ServoDyn HSSBrTqF
+    parked = t < 5.0
+    assert np.abs(res.channel("RotSpeed")[parked]).max() < 0.01               # rpm: at rest
+    assert np.all(res.channel("BldPitch1")[parked] == pytest.approx(90.0))
+    assert np.all(res.channel("GenPwr")[parked] == 0.0)
+    assert res.channel("HSSBrTq")[parked].min() == pytest.approx(28.1162)    # ServoDyn HSSBrTqF
     assert res.channel("HSSBrTq")[t > 6.0].max() == 0.0
-    # ends in region-2 power production near the OpenFAST 10 m/s operating point (11.18 rpm,
-    # 3206 kW); ROSCO's pitch integrator is still unwinding from the start-up (0.6 deg at
-    # 120 s, falling by ~0.05 deg per 20 s), where the steady 10 m/s run holds 11.33 rpm
+    # pitch from feather at the start-up rate (process file), the rotor speeding up from rest
+    p = res.channel("BldPitch1")
+    ramp = (t > 7.0) & (t < 20.0)
+    rate = nrel5mw.process.supervisor.startup_rate_deg_s
+    assert np.polyfit(t[ramp], p[ramp], 1)[0] == pytest.approx(-rate, rel=1e-3)
+    spd = res.channel("RotSpeed")
+    assert spd[(t > 5.0) & (t < 7.0)].max() < 0.1 and spd[t > 20.0][0] > 0.5
+    t_prod = st[1][0]
+    gen = res.channel("GenSpeed")[t >= t_prod][0] * np.pi / 30
+    assert gen >= nrel5mw.process.operation.min_gen_speed_rad_s
     assert res.channel("RotSpeed")[-1] == pytest.approx(11.18, rel=0.04)
     assert res.channel("GenPwr")[-1] == pytest.approx(3206, rel=0.07)
-    assert 0.3 < res.channel("BldPitch1")[-1] < 1.0
+    assert res.channel("BldPitch1")[-1] < 1.0
 
 
 @pytest.mark.slow

@@ -84,7 +84,8 @@ def baseline_update(t, dt, x, u, p):
     # ---- torque
     pit_com_prev = (x[1] + x[2] + x[3]) / 3.0
     if w >= vs_rt or pit_com_prev >= r3mp:
-        q = vs_pwr / w
+        # (feathered at standstill DISCON.F90 divides by zero: +Inf, clipped to the maximum)
+        q = vs_pwr / w if w > 1e-6 else vs_max
     elif w <= vs_ci:
         q = 0.0
     elif w < vs_r2:

@@ -201,7 +201,9 @@ def _devices(turbine, dt: float, initial_state: str, ambient_c: float, aero_mode
                      "gen_rotor_cu_loss_w": "generator.rotor_copper_loss_w"} if dfig else None),
         NacelleThermal("nacelle", NacelleThermalParams(spec=th.nacelle, step_s=dt, initial_temp_k=t0), rate=r_th),
         HssBrake("hss_brake", HssBrakeParams(spec=d.hss_brake, supply=d.supply, gear_ratio=d.gearbox.gear_ratio,
-                                             step_s=dt, initial_pressure_pa=1.5e7, **fd["hss_brake"])),
+                                             step_s=dt, initial_pressure_pa=1.5e7,
+                                             initial_pressurised=initial_state != "parked",   # parked: applied
+                                             **fd["hss_brake"])),
         BrakeThermal("brake_thermal", BrakeThermalParams(
             spec=th.brake, design_torque_n_m=d.hss_brake.design_torque_n_m,
             hss_inertia_kg_m2=d.hss_brake.hss_inertia_kg_m2, step_s=dt, initial_temp_k=t0), rate=r_brk),
@@ -331,6 +333,7 @@ def _generator(turbine, op, fx, grid: str | None, model: str | None, devices: bo
         DFIGenerator("generator", derive_dfig_params(
             spec, max_torque_n_m=proc.generator.max_torque_n_m, initial_torque_n_m=op.gen_torque_n_m,
             initial_gen_speed_rad_s=op.rotor_speed_rad_s * deck.gearbox_ratio,
+            initial_connected=op.region != "parked",
             rated_efficiency=min(eta, 0.999),
             rated_gen_speed_rad_s=proc.operation.rated_gen_speed_rad_s)),
     ]
@@ -434,8 +437,14 @@ def build_plant(turbine: Turbine, wind: str | UniformWindParams, controller: str
     if flexible and aero_model != "bem":
         raise ConfigError(None, "--aero", "the linear (flexible) structure takes the element loads of the BEM: "
                           "use --aero bem with --structure linear")
-    op_turbine = turbine if aero_model == "rotor_effective" else _with_bem_table(turbine)
-    op = steady_operating_point(op_turbine, u0)
+    if initial_state == "parked":
+        # at rest: rotor stopped, blades feathered, generator off, shaft untwisted (the brake
+        # holds the small torque of the feathered rotor; the supervisor keeps it applied)
+        op = OperatingPoint(wind_m_s=float(u0), rotor_speed_rad_s=0.0, pitch_rad=np.radians(proc.supervisor.feather_deg),
+                            aero_torque_n_m=0.0, gen_torque_n_m=0.0, region="parked")
+    else:
+        op_turbine = turbine if aero_model == "rotor_effective" else _with_bem_table(turbine)
+        op = steady_operating_point(op_turbine, u0)
     pa = proc.pitch_actuator
     th0 = float(np.clip(op.pitch_rad, np.radians(pa.min_angle_deg), np.radians(pa.max_angle_deg)))
     blocks: list[Block] = [

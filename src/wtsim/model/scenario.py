@@ -174,7 +174,8 @@ class Scenario(_Strict):
     wind: WindSpec
     ambient_temperature_c: float = Field(10.0, ge=-40, le=50)
     initial_state: Literal["production", "parked"] = Field(
-        "production", description="start at the operating point of the initial wind, or parked")
+        "production", description="start at the operating point of the initial wind, or parked: "
+        "rotor at rest, blades feathered, generator off, shaft brake applied")
     faults: tuple[Fault, ...] = ()
     commands: tuple[Command, ...] = ()
     output: OutputSpec = OutputSpec()
