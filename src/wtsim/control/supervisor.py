@@ -235,6 +235,19 @@ def _grid_fault(dt, x, v, f, p, o):
     return trip
 
 
+@njit(cache=True, inline="always")
+def _electrical_trip(state, new, x, code):
+    """A grid or converter fault: an emergency stop from start-up, production, a normal stop
+    or standby (trip code ``code``); parked, the code is latched so that no start-up begins
+    before a reset.  Returns the new state."""
+    if state != PARKED and state != EMERGENCY and new != EMERGENCY:
+        x[4] = float(code)
+        return EMERGENCY
+    if state == PARKED and x[4] == 0.0:
+        x[4] = float(code)
+    return new
+
+
 @njit(cache=True)
 def supervisor_update(t, dt, x, u, p):
     # p: overspeed, min speed, brake speed, cut-out, wind tau, fine, feather,
@@ -263,17 +276,9 @@ def supervisor_update(t, dt, x, u, p):
         new = EMERGENCY
         x[4] = 1.0
     if u[nc + N_MEAS + 2] > 0.5:          # the converter reports a trip
-        if state != PARKED and state != EMERGENCY and new != EMERGENCY:
-            new = EMERGENCY
-            x[4] = float(TRIP_CONVERTER)
-        elif state == PARKED and x[4] == 0.0:
-            x[4] = float(TRIP_CONVERTER)  # latched: no start-up before a reset
+        new = _electrical_trip(state, new, x, TRIP_CONVERTER)
     if _grid_fault(dt, x, u[nc + N_MEAS + 3], u[nc + N_MEAS + 4], p, 12 + 2 * n):
-        if state != PARKED and state != EMERGENCY and new != EMERGENCY:
-            new = EMERGENCY
-            x[4] = float(TRIP_GRID)
-        elif state == PARKED and x[4] == 0.0:
-            x[4] = float(TRIP_GRID)       # latched: no start-up before a reset
+        new = _electrical_trip(state, new, x, TRIP_GRID)
     if state == PRODUCTION and new == PRODUCTION and x[7] > vout:
         new = NORMAL_STOP
         x[4] = 2.0

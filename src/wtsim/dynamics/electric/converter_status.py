@@ -18,6 +18,7 @@ import numpy as np
 from numba import njit
 from pydantic import Field
 
+from wtsim.external.grid import T_EPS
 from wtsim.sim.block import Block, Params, Signal
 
 __all__ = ["ConverterStatusParams", "ConverterStatus"]
@@ -29,7 +30,7 @@ class ConverterStatusParams(Params):
 
 @njit(cache=True)
 def converter_status_output(t, x, u, y, p):
-    y[0] = 1.0 if t >= p[0] - 1e-9 else 0.0     # event times resolved to 1 ns (t = k dt)
+    y[0] = 1.0 if t >= p[0] - T_EPS else 0.0    # event times resolved as the grid's (t = k dt)
 
 
 class ConverterStatus(Block):

@@ -668,6 +668,14 @@ def _outputs(topo, sd, omega, A, Bv, Bd, free, in_names, in_blade, in_slot, Ke):
     def add(name, r, blade=-1, slot=-1):
         rows.append((name, blade, slot) + tuple(r))
 
+    def blade_rotation_row(k, b, u):
+        """The rotation of the body of point k about u, summed over blade b's free joints."""
+        cq, cv, ca, d = zero()
+        chain = topo.chain(topo.pt_body[k])
+        rot = (topo.kind[chain] == ROT) & (topo.blade[chain] == b) & ~topo.prescribed[chain]
+        cq[chain[rot]] = topo.axis[chain[rot]] @ u
+        return cq, cv, ca, d
+
     blade_mask = (topo.blade >= 0).astype(float)
     for name in ("elem_normal_speed", "elem_lead_speed", "elem_setting_angle"):
         for b in range(3):
@@ -677,26 +685,17 @@ def _outputs(topo, sd, omega, A, Bv, Bd, free, in_names, in_blade, in_slot, Ke):
                     r = point_rows(k, topo.e_n[b], 1, excl)
                 elif name == "elem_lead_speed":
                     r = point_rows(k, topo.e_t[b], 1, excl)
-                else:
-                    cq, cv, ca, d = zero()
-                    chain = topo.chain(topo.pt_body[k])
-                    rot = (topo.kind[chain] == ROT) & (topo.blade[chain] == b) & ~topo.prescribed[chain]
-                    cq[chain[rot]] = topo.axis[chain[rot]] @ (-topo.e_b[b])
+                else:                                        # elastic torsion + pitch
+                    r = blade_rotation_row(k, b, -topo.e_b[b])
                     j = [i for i in range(n_in) if in_names[i] == "pitch" and in_blade[i] == b][0]
-                    d[j] = 1.0
-                    r = (cq, cv, ca, d)
+                    r[3][j] = 1.0
                 add(name, r, b, e)
     # elastic cone of the element's bar: its rotation towards e_n (about e_b x e_n = -e_t), the
     # blade DOFs only (the tower-top tilt is a fraction of a degree, the yaw reaches the BEM as
     # the yaw error); the BEM tilts the element's normal flow and thrust by precone + this angle
     for b in range(3):
         for e in range(nb):
-            k = pts_by[("load", b, e)]
-            cq, cv, ca, d = zero()
-            chain = topo.chain(topo.pt_body[k])
-            rot = (topo.kind[chain] == ROT) & (topo.blade[chain] == b) & ~topo.prescribed[chain]
-            cq[chain[rot]] = topo.axis[chain[rot]] @ (-topo.e_t[b])
-            add("elem_cone_angle", (cq, cv, ca, d), b, e)
+            add("elem_cone_angle", blade_rotation_row(pts_by[("load", b, e)], b, -topo.e_t[b]), b, e)
     # tip deflections (blade DOFs only), OpenFAST OoPDefl (xc) and IPDefl (yc = -e_t)
     for b in range(3):
         k = pts_by[("tip", b, nb - 1)]

@@ -66,7 +66,8 @@ def _rates(x, u, p, tb, dx):
 
 @njit(cache=True)
 def _rk4(x, u, p, tb, dt, out):
-    """One classical RK4 step of the (linear) drive train from ``x`` into ``out``."""
+    """One classical RK4 step of the (linear) drive train from ``x`` into ``out`` (which may
+    be ``x`` itself: each element is read before it is written)."""
     n = x.shape[0]
     k1 = np.empty(n)
     k2 = np.empty(n)
@@ -90,8 +91,7 @@ def _rk4(x, u, p, tb, dt, out):
 @njit(cache=True)
 def drivetrain_update(t, dt, x, u, p):
     n = x.shape[0]
-    xn = np.empty(n)
-    _rk4(x, u, p, 0.0, dt, xn)
+    _rk4(x, u, p, 0.0, dt, x)
     t_cap = abs(u[2])
     if t_cap > 0.0:
         # response to a unit brake torque held over the step, from rest and without inputs
@@ -99,17 +99,15 @@ def drivetrain_update(t, dt, x, u, p):
         zu = np.zeros(4)
         sn = np.empty(n)
         _rk4(z, zu, p, 1.0, dt, sn)
-        tq = -xn[2] / sn[2]                    # stops the generator at the end of the step
+        tq = -x[2] / sn[2]                     # stops the generator at the end of the step
         if tq > t_cap:
             tq = t_cap
         elif tq < -t_cap:
             tq = -t_cap
         for i in range(n):
-            xn[i] += tq * sn[i]
+            x[i] += tq * sn[i]
         if tq > -t_cap and tq < t_cap:
-            xn[2] = 0.0                        # stuck (exact up to rounding)
-    for i in range(n):
-        x[i] = xn[i]
+            x[2] = 0.0                         # stuck (exact up to rounding)
     x[0] = x[0] % (2 * np.pi)
 
 
