@@ -127,7 +127,7 @@ def _betz_rotor(n=40, R=50.0, R_hub=1.0, tsr=8.0, U=10.0, alpha_d=np.radians(5.0
 def test_betz_limit_for_an_ideal_rotor():
     b = _betz_rotor()
     out = K.steady_annuli(b["U"], b["om"], 0.0, b["s"], b["s"], b["chord"], b["twist"], b["sigma"], *b["rows"],
-                          b["spec"], 1.225, b["R"], b["R_hub"], 0.0, False, 0, True, True, False)
+                          b["spec"], 1.225, b["R"], b["R_hub"], 0.0, False, 0, True, True, False, True)
     a = out[1]
     assert np.allclose(a, 1.0 / 3.0, atol=1e-8)
     assert np.all(out[4] == 0)
@@ -150,7 +150,7 @@ def test_momentum_equals_blade_element_per_annulus(elements, U, tsr, pitch_deg):
     sigma = 3 * el.chord_m / (2 * np.pi * el.s_m)
     out = K.steady_annuli(U, om, np.radians(pitch_deg), el.s_m, el.radius_m, el.chord_m, el.twist_rad, sigma,
                           el.cl.ravel(), el.cd.ravel(), el.cm.ravel(), el.table.grid.spec, 1.225, R,
-                          el.hub_radius_m, el.precone_rad, True, 1, True, True, True)
+                          el.hub_radius_m, el.precone_rad, True, 1, True, True, True, True)
     phi, a, ap, F, flag, fn, fl, alpha, Vx, Vy = out
     assert np.all(np.isfinite(out))
     assert np.all(flag < 5)

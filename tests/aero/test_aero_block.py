@@ -199,8 +199,9 @@ def test_structural_element_layout(nrel5mw):
     u_span, u_w = element_layout(61.5, 10, "uniform")
     assert np.allclose(np.diff(u_span), 6.15) and u_w.sum() == pytest.approx(61.5)
     n_span, n_w = element_layout(61.5, 0, "aerodyn_nodes", st.span_m)
-    assert n_span.size == st.span_m.size - 1              # the root station (zero load) dropped
-    assert n_w.sum() == pytest.approx(61.5 - 0.5 * st.span_m[1], abs=1e-3)
+    assert np.array_equal(n_span, st.span_m)              # every AeroDyn node, root and tip too
+    assert n_w.sum() == pytest.approx(61.5, abs=1e-3)     # trapezoidal over the nodes
+    assert n_w[0] == pytest.approx(0.5 * st.span_m[1]) and n_w[-1] == pytest.approx(0.5 * (61.5 - st.span_m[-2]), abs=1e-3)
     with pytest.raises(ValueError):
         element_layout(61.5, 2, "structural")
     # chord, twist and polars interpolated between the stations, blended between airfoils
@@ -272,3 +273,41 @@ def test_flexible_blade_inputs(nrel5mw):
     a, b = both(uf, U - 0.5 / np.cos(beta), pitch)
     for nm in names[:3]:
         assert b[nm] == pytest.approx(a[nm], rel=1e-9, abs=1e-6), nm
+
+
+@pytest.mark.parametrize("dynamic_inflow", [True, False])
+def test_tip_and_hub_nodes_take_aerodyn_fixed_inductions(nrel5mw, dynamic_inflow):
+    """On the deck's AeroDyn nodes the last node (61.4999 m span, on the tip radius) and the
+    root node (on the hub radius) have a vanishing Prandtl factor: AeroDyn fixes a = 1, a' = 0
+    there (BEMT.f90 FixedInductions), so phi = 0 and alpha = -(twist + pitch), and the loads
+    are the polar's in the flow Omega r alone.  Checked at 20 m/s, 17.05 deg (OpenFAST's
+    pitch there) against the NACA64_A17 table of the airfoil file itself; the root cylinder
+    (C_l = 0) gets no normal force.  Without fixed inductions (CCBlade's solve) the tip node
+    carries next to no load: the -5.9 kN/m are what took 0.2 m off OpenFAST's OoPDefl1."""
+    kw = dict(layout="aerodyn_nodes", unsteady_airfoil=False, tilt_rad=0.0, dynamic_inflow=dynamic_inflow)
+    blk = BEMAero.from_turbine(nrel5mw, **kw)
+    om, pitch = 12.1 * RPM, np.radians(17.05)
+    u = blk.input_vector(20.0, om, pitch)
+    p = blk.params
+    n = p.n_elements
+    out = {k: v[:n] for k, v in blk.evaluate(u).items() if np.ndim(v) == 1 and np.size(v) >= 3 * n}  # blade 1
+    assert p.element_s_m[-1] == pytest.approx(63.0, abs=1e-3) and p.element_s_m[0] == pytest.approx(1.5)
+    tab = nrel5mw.deck.raw["AeroDyn"]["af_data"][7][0]          # NACA64_A17, the tip's airfoil
+    alpha = -(p.twist_rad[-1] + pitch)
+    assert np.degrees(alpha) == pytest.approx(-17.156, abs=1e-3)
+    assert out["elem_aoa_rad"][-1] == pytest.approx(alpha, abs=1e-9)
+    assert out["elem_axial_induction"][-1] == pytest.approx(1.0, abs=1e-9)
+    cl = np.interp(np.degrees(alpha), tab["Alpha"], tab["Cl"])
+    cd = np.interp(np.degrees(alpha), tab["Alpha"], tab["Cd"])
+    vy = om * p.element_s_m[-1] * np.cos(p.precone_rad)
+    q = 0.5 * p.air_density_kg_m3 * vy ** 2 * p.chord_m[-1]
+    assert out["elem_normal_force_n_m"][-1] == pytest.approx(q * cl, rel=2e-3)
+    assert out["elem_lead_force_n_m"][-1] == pytest.approx(-q * cd, rel=2e-3)
+    assert q * cl == pytest.approx(-5.92e3, rel=0.01)
+    assert out["elem_axial_induction"][0] == pytest.approx(1.0, abs=1e-9)
+    assert out["elem_normal_force_n_m"][0] == pytest.approx(0.0, abs=1e-6)
+    assert np.all(out["elem_axial_induction"][1:-1] < 0.15)     # the others solve the BEM
+    ccb = {k: v[:n] for k, v in BEMAero.from_turbine(nrel5mw, **kw, fixed_inductions=False).evaluate(u).items()
+           if np.ndim(v) == 1 and np.size(v) >= 3 * n}
+    assert abs(ccb["elem_normal_force_n_m"][-1]) < 0.05 * abs(q * cl)
+    assert np.allclose(ccb["elem_normal_force_n_m"][1:-1], out["elem_normal_force_n_m"][1:-1], rtol=1e-9)

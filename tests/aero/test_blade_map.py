@@ -33,7 +33,7 @@ def test_interpolation_matrix_reproduces_linear_fields():
 
 
 def test_load_map_keeps_force_moment_and_virtual_work(layouts):
-    """On the NREL 5-MW layouts (18 AeroDyn nodes -> 14 structural elements) the mapped loads
+    """On the NREL 5-MW layouts (19 AeroDyn nodes -> 14 structural elements) the mapped loads
     have the nodes' total force, their moment about the root and the same virtual work on any motion interpolated to the nodes."""
     st, ad = layouts
     L = load_matrix(st.span_m, st.width_m, ad.span_m, ad.width_m)
@@ -57,11 +57,11 @@ def test_blocks_map_their_signals_of_three_blades(layouts):
     four motion signals (normal and lead speed, setting and cone angle), three loads."""
     st, ad = layouts
     motion, loads = blade_maps(st.span_m, st.width_m, ad.span_m, ad.width_m)
-    assert [s.size for s in motion.inputs] == [42] * 4 and [s.size for s in motion.outputs] == [54] * 4
-    assert [s.size for s in loads.inputs] == [54] * 3 and [s.size for s in loads.outputs] == [42] * 3
+    assert [s.size for s in motion.inputs] == [42] * 4 and [s.size for s in motion.outputs] == [57] * 4
+    assert [s.size for s in loads.inputs] == [57] * 3 and [s.size for s in loads.outputs] == [42] * 3
     assert loads.name == "aero_load_map" and set(loads.feedthrough) == {s.name for s in loads.inputs}
     rng = np.random.default_rng(7)
-    for blk, n_sig, n_in in ((motion, 4, 14), (loads, 3, 18)):
+    for blk, n_sig, n_in in ((motion, 4, 14), (loads, 3, 19)):
         u = rng.normal(size=3 * n_sig * n_in)
         y = np.zeros(blk.n_outputs())
         blade_map_output(0.0, np.zeros(0), u, y, blk.pack_params())
@@ -74,8 +74,8 @@ def test_blocks_map_their_signals_of_three_blades(layouts):
     u[9 * 14:] = np.tile(1e-3 * st.span_m, 3)
     y = np.zeros(motion.n_outputs())
     blade_map_output(0.0, np.zeros(0), u, y, motion.pack_params())
-    assert y[6 * 18:9 * 18] == pytest.approx(np.full(3 * 18, np.radians(7.0)))
-    assert y[9 * 18:] == pytest.approx(np.tile(1e-3 * ad.span_m, 3), rel=1e-12)
+    assert y[6 * 19:9 * 19] == pytest.approx(np.full(3 * 19, np.radians(7.0)))
+    assert y[9 * 19:] == pytest.approx(np.tile(1e-3 * ad.span_m, 3), rel=1e-12)
 
 
 def test_map_params_are_checked():

@@ -16,27 +16,21 @@ element, converts 1 % more power: at 8 m/s +3.1 % instead of +1.9 %).
 The flexible blade reaches the BEM as element speeds, setting angles and elastic cone
 angles (the bending slope tilts each element's normal flow, as AeroDyn orients its BEM by
 the deflected blade): the 4.4-5.7 m tip deflection around rated costs 0.4-0.7 % of the
-power and took 11.4 m/s from +2.2 % to +1.8 % and the 10 m/s step level from +3.6 % to
-+2.8 %.  What is left of the region-2 difference grows with the wind speed: at the same
-TSR the rigid BEM's C_P rises from 0.455 at 6 m/s to 0.460 at 10 m/s, through the
-Prandtl-Glauert factor of the unsteady airfoil model's cap on the DU sections' normal force
-(C_nalpha/beta (alpha - alpha0), AeroDyn's ``Get_f_from_Lookup`` clips f at 1 the same way),
-while OpenFAST's falls from 0.451 to 0.445.
+power.  The deck's last AeroDyn node lies on the tip radius, where the Prandtl factor
+vanishes; AeroDyn gives it the fixed inductions a = 1, a' = 0 (``BEMT.f90``,
+``FixedInductions``; :func:`wtsim.dynamics.aero.bem.fixed_induction`), so it sees
+alpha = -(twist + pitch): at 20 m/s -17 deg and -5.9 kN/m on the outermost 0.7 m.  Before
+wtsim did the same, OoPDefl1 was 0.16-0.21 m above OpenFAST's at every wind speed (+18 % at
+20 m/s, +29 % at 24 m/s) and IPDefl1 17 % below; now 20 m/s is within 1 %.
 
-Known gaps, kept as strict expected failures (an improvement makes them fail, so the
-list stays true):
+What is left in region 2 grows with the wind speed: at the same TSR the rigid BEM's C_P
+rises from 0.455 at 6 m/s to 0.460 at 10 m/s, through the Prandtl-Glauert factor of the
+unsteady airfoil model's cap on the DU sections' normal force (C_nalpha/beta (alpha -
+alpha0), AeroDyn's ``Get_f_from_Lookup`` clips f at 1 the same way), while OpenFAST's falls
+from 0.451 to 0.445.
 
-* at 20 m/s the tip deflection OoPDefl1 is 18 % above OpenFAST's while the root moment
-  is within 4 %: the deflection per root moment grows with pitch faster than in
-  OpenFAST (16 m/s +9 %).  Not the structural model: ElastoDyn's own assumed-mode statics
-  (deck mode shapes, twisted shape functions, centrifugal stiffening) under wtsim's loads
-  give the tip deflection of wtsim's model within 3 % at every pitch
-  (``test_struct_elastodyn_statics.py``), and 3 blade modes instead of 6 change it by
-  < 0.1 %.  So the difference is in the loads' spanwise distribution at high pitch, which
-  the reference does not resolve.  The unsteady airfoil model's steady cap on the DU
-  sections at mid-span (18-39 m: 10-15 % less lift than the static polar at 20 m/s) is
-  half of it: without the model OoPDefl1 is +8 % at 0.4 deg more pitch; AeroDyn's
-  UA_Mod 3 caps in the same way, so that is not the whole answer;
+Kept in view:
+
 * the tower's own aerodynamic drag (AeroDyn ``TwrAero``, on in the reference) is in the
   plant (:mod:`wtsim.dynamics.aero.tower_drag`); without it TwrBsMyt fell short by 7 % at
   16 m/s and 12.5 % at 20 m/s.
@@ -54,8 +48,8 @@ WINDS = (8.0, 11.4, 16.0, 20.0)
 CHECKS = {"RotSpeed": ("rel", 0.01), "GenPwr": ("rel", 0.02), "BldPitch1": ("abs", 0.5),
           "RotThrust": ("rel", 0.03), "TTDspFA": ("rel", 0.10), "OoPDefl1": ("rel", 0.10),
           "TwrBsMyt": ("rel", 0.10), "RootMyc1": ("rel", 0.10)}
-KNOWN = {(20.0, "OoPDefl1"): "tip deflection per root moment above OpenFAST's at high pitch (not the structural model), "
-                             "see module docstring"}
+# (wind, channel): reason -- known gaps, kept as strict expected failures (none at present)
+KNOWN: dict[tuple[float, str], str] = {}
 
 
 @pytest.fixture(scope="module")

@@ -11,9 +11,9 @@ loads, the weight component along the tilted shaft and the centrifugal load norm
 coned blade -- and compared with the tip deflection of wtsim's lumped, reduced, multi-blade
 model at the same working point.
 
-It shows that the two structural models agree: the 20 m/s OoPDefl1 gap to OpenFAST (module
-docstring of ``test_struct_closed_loop.py``) is not in ElastoDyn's mode shapes or its
-flap/edge coupling.
+It shows that the two structural models agree.  (It kept the search for the former 20 m/s
+OoPDefl1 gap to OpenFAST on the loads, where it was: AeroDyn's fixed inductions on the tip
+node, module docstring of ``test_struct_closed_loop.py``.)
 """
 from __future__ import annotations
 

@@ -81,6 +81,11 @@ F = F_tip F_hub (eq. 4.31):
     F_hub = 2/pi acos(exp(-B (s - R_hub) / (2 R_hub |sin phi|)))   (AeroDyn/CCBlade; hub_loss = 1)
     F_hub = 2/pi acos(exp(-B (s - R_hub) / (2 s |sin phi|)))       (report eq. 4.31 as printed; hub_loss = 2)
 
+On the tip radius (or the hub radius) F = 0 and the equations have no solution; an element
+there (the deck's AeroDyn nodes have one at each end) takes AeroDyn's fixed inductions
+a = 1, a' = 0 (:func:`fixed_induction`; ``fixed_inductions`` of the block), or, for
+CCBlade's C_P tables, is left out.
+
 It is solved by bracketing (Ning's three brackets (0, pi/2], [-pi/4, 0),
 [pi/2, pi), then a scan) and Brent's method: it never fails and never returns a
 NaN.  Each element reports a state flag:
@@ -243,6 +248,7 @@ P_UA = 35            # 1: unsteady airfoil aerodynamics (Beddoes-Leishman, reduc
 P_SOUND = 36         # speed of sound [m/s] (Mach number of the unsteady airfoil model)
 P_UACUT = 37         # |alpha| [rad] above which the airfoil is quasi-steady (AeroDyn UACutout)
 P_UAUMIN = 38        # relative speed [m/s] below which the airfoil is quasi-steady
+P_FIXIND = 39        # 1: AeroDyn's fixed inductions on the tip / hub radius (fixed_induction), 0: CCBlade's solve
 HEADER = 40
 # arrays after the header, each of length N: s, r, ds, chord, twist, fa, sigma, span
 A_S, A_R, A_DS, A_CHORD, A_TWIST, A_FA, A_SIGMA, A_SPAN = range(8)
@@ -269,6 +275,7 @@ GLAUERT_K = 15.0 * np.pi / 32.0
 
 EPS_PHI = 1e-6
 F_MIN = 1e-4
+R_ON = 1e-5          # relative distance within which an element is on the tip / hub radius
 
 
 # ------------------------------------------------------------- small pieces
@@ -330,6 +337,27 @@ def prandtl_factor_d(s, sin_phi, R_tip, R_hub, B, tip_loss, hub_mode):
     if F < F_MIN:
         return F_MIN, 0.0
     return F, dFt * Fh + Ft * dFh
+
+
+@njit(cache=True, inline="always")
+def fixed_induction(s, R_tip, R_hub, tip_loss, hub_mode, fixed_ind):
+    """True, with ``fixed_ind``, for an element on the tip radius (with tip loss) or on the
+    hub radius (with hub loss).  There the Prandtl factor F vanishes and the momentum
+    balance has no solution (Buhl's C_T at F = 0 is not zero, the plain one is): AeroDyn
+    gives such an element the fixed inductions a = 1, a' = 0 (OpenFAST ``BEMT.f90``,
+    ``FixedInductions``), no axial flow, phi = 0, alpha = -theta, and its loads follow from
+    the polar there.  CCBlade (``fixed_ind`` False, ROSCO's C_P tables) solves the element
+    like any other, with F clipped to F_MIN.  Only a layout with a node on the tip or the
+    hub radius (the AeroDyn-node layout) has such an element; "on" within R_ON R_tip (the
+    NREL 5-MW deck puts its last node at 61.4999 m, 0.1 mm inside the tip, for BeamDyn).
+
+    On the NREL 5-MW's tip node at 20 m/s (pitch 17 deg, alpha -17 deg) that is a normal
+    force of -5.9 kN/m instead of ~0, and OpenFAST's tip deflection (OoPDefl1) is 0.2 m
+    smaller for it at every wind speed."""
+    if not fixed_ind:
+        return False
+    tol = R_ON * R_tip
+    return (tip_loss and s >= R_tip - tol) or (hub_mode > 0 and s <= R_hub + tol)
 
 
 @njit(cache=True, inline="always")
@@ -479,12 +507,15 @@ def _brent(lo, hi, f_lo, f_hi, Vx, Vy, s, sigma, theta, R_tip, R_hub, B, cl_row,
 
 @njit(cache=True)
 def steady_element(Vx, Vy, s, sigma, theta, R_tip, R_hub, B, cl_row, cd_row, cm_row, spec,
-                   tip_loss, hub_mode, ai_drag, ti_drag, tan_ind):
+                   tip_loss, hub_mode, ai_drag, ti_drag, tan_ind, fixed_ind):
     """Equilibrium BEM of one element (eq. 4.15, Ning 2014): (phi, a, ap, F, flag).
 
     ``theta`` = twist + pitch; ``Vx``, ``Vy``: normal and leadwise velocities of the
     undisturbed relative flow.  Never fails: without a valid solution flag 5 and
-    a = a' = 0 are returned."""
+    a = a' = 0 are returned.  With ``fixed_ind``, on the tip or hub radius with its loss
+    factor on, AeroDyn's fixed inductions a = 1, a' = 0 (:func:`fixed_induction`)."""
+    if fixed_induction(s, R_tip, R_hub, tip_loss, hub_mode, fixed_ind):
+        return math.atan2(0.0, Vy), 1.0, 0.0, F_MIN, 0
     if Vx < 1e-3 or Vy < 1e-3 or s <= R_hub or s >= R_tip:
         return math.atan2(Vx, Vy), 0.0, 0.0, 1.0, 5
     args = (Vx, Vy, s, sigma, theta, R_tip, R_hub, B, cl_row, cd_row, cm_row, spec,
@@ -776,6 +807,7 @@ def _rotor_eval(xind, u, p, y, write_y, work):
     ai_drag = p[P_AIDRAG] > 0.5
     ti_drag = p[P_TIDRAG] > 0.5
     tan_ind = p[P_TANIND] > 0.5
+    fixed_ind = p[P_FIXIND] > 0.5
     niter = int(p[P_NITER])
     G = int(p[P_NGRID])
     spec = p[P_SPEC:P_SPEC + 7]
@@ -922,8 +954,9 @@ def _rotor_eval(xind, u, p, y, write_y, work):
             phi0 = 0.0
             s0 = 0.0
             c0 = 1.0
+            fixed = fixed_induction(s, R_tip, R_hub, tip_loss, hub_mode, fixed_ind)
             if dyn:
-                ui = xind[k] * (1.0 + K)
+                ui = Vx if fixed else xind[k] * (1.0 + K)
                 Un = Vx - ui
                 W0 = math.sqrt(Un * Un + Vy * Vy)
                 if W0 > 1e-9:
@@ -931,7 +964,7 @@ def _rotor_eval(xind, u, p, y, write_y, work):
                     c0 = Vy / W0
                     F, dF = prandtl_factor_d(s, s0, R_tip, R_hub, B, tip_loss, hub_mode)
                     phi0 = math.atan2(Un, Vy)
-                    if tan_ind and niter > 0:
+                    if tan_ind and niter > 0 and not fixed:
                         cl0, cd0, cm0, dcl, dcd = _lookup_flat(phi0 - theta, p, ocl, ocd, ocm, spec)
                         # Newton steps on h(a') = a' - (1 + a') kp(a'), from a' = 0
                         q = sigma / (4.0 * F * Un) if abs(Un) > 1e-9 else 0.0
@@ -967,7 +1000,7 @@ def _rotor_eval(xind, u, p, y, write_y, work):
                 cmr = p[ocm:ocm + G]
                 phi_s, a_s, ap_s, F_s, flag = steady_element(
                     Vx, Vy, s, sigma, theta, R_tip, R_hub, B, clr, cdr, cmr, spec,
-                    tip_loss, hub_mode, ai_drag, ti_drag, tan_ind)
+                    tip_loss, hub_mode, ai_drag, ti_drag, tan_ind, fixed_ind)
                 ui = a_s * Vx * (1.0 + K)
                 ap = ap_s
                 F = F_s
@@ -1035,7 +1068,7 @@ def _rotor_eval(xind, u, p, y, write_y, work):
                     flag = 3
                 elif ui < 0.0:
                     flag = 4
-                elif ui > 0.4 * Vx:
+                elif ui > 0.4 * Vx and not fixed:
                     flag = 1
             dsk = p[o_ds + k]
             T += fn * cbk * dsk
@@ -1091,6 +1124,9 @@ def _annulus_rates(x, work, p, k):
     dUtr = work[4 * N + k] / 3.0
     Vx = work[5 * N + k] / 3.0
     uk = x[k]
+    tau = R * fa
+    if fixed_induction(s, R, p[P_RHUB], p[P_TIPLOSS] > 0.5, int(p[P_HUBLOSS]), p[P_FIXIND] > 0.5):
+        return (Vx - uk) / tau, -1.0 / tau         # held at a = 1 (the loads do not use it)
     Gm = F * uk * Utr
     dG = F * (Utr + uk * dUtr)
     if Vx > 1e-3:
@@ -1099,7 +1135,6 @@ def _annulus_rates(x, work, p, k):
             d5 = 5.0 * a - 2.0
             Gm += Vx * Vx * d5 * d5 / 18.0
             dG += 5.0 * Vx * d5 / 9.0
-    tau = R * fa
     return (S - Gm) / tau, (dS - dG) / tau
 
 
@@ -1215,7 +1250,7 @@ def bem_equilibrium(x0, u, p, max_iter, tol):
 @njit(cache=True)
 def steady_rotor_coefficients(tsr_grid, pitch_grid, U, s_, r_, w_, ch_, tw_, sg_, cl_all, cd_all,
                               cm_all, spec, rho, R_tip, R_hub, beta, tilt, shear, hub_height,
-                              n_sectors, tip_loss, hub_mode, ai_drag, ti_drag, tan_ind):
+                              n_sectors, tip_loss, hub_mode, ai_drag, ti_drag, tan_ind, fixed_ind):
     """Steady Cp, Ct, Cq over a TSR x pitch grid (CCBlade's rotor integration).
 
     Per azimuth sector (n_sectors equally spaced) every element is solved with
@@ -1268,7 +1303,7 @@ def steady_rotor_coefficients(tsr_grid, pitch_grid, U, s_, r_, w_, ch_, tw_, sg_
                     cmr = cm_all[k * G:(k + 1) * G]
                     phi, a, ap, F, flag = steady_element(Vx, Vy, s, sg_[k], theta, R_tip, R_hub, B,
                                                          clr, cdr, cmr, spec, tip_loss, hub_mode,
-                                                         ai_drag, ti_drag, tan_ind)
+                                                         ai_drag, ti_drag, tan_ind, fixed_ind)
                     flags[i, j, flag] += 1.0
                     Un = Vx * (1.0 - a)
                     Ul = Vy * (1.0 + ap)
@@ -1286,7 +1321,7 @@ def steady_rotor_coefficients(tsr_grid, pitch_grid, U, s_, r_, w_, ch_, tw_, sg_
 
 @njit(cache=True)
 def steady_annuli(U, Om, pitch, s_, r_, ch_, tw_, sg_, cl_all, cd_all, cm_all, spec, rho,
-                  R_tip, R_hub, beta, tip_loss, hub_mode, ai_drag, ti_drag, tan_ind):
+                  R_tip, R_hub, beta, tip_loss, hub_mode, ai_drag, ti_drag, tan_ind, fixed_ind):
     """Axisymmetric steady BEM per element (no tilt, no shear): arrays
     (phi, a, ap, F, flag, f_n, f_l, alpha, V_x, V_y) for verification and momentum checks."""
     N = s_.shape[0]
@@ -1302,7 +1337,7 @@ def steady_annuli(U, Om, pitch, s_, r_, ch_, tw_, sg_, cl_all, cd_all, cm_all, s
         cmr = cm_all[k * G:(k + 1) * G]
         phi, a, ap, F, flag = steady_element(Vx, Vy, s_[k], sg_[k], theta, R_tip, R_hub, 3,
                                              clr, cdr, cmr, spec, tip_loss, hub_mode, ai_drag,
-                                             ti_drag, tan_ind)
+                                             ti_drag, tan_ind, fixed_ind)
         fn, fl, m, alpha, cl, cd, W, dfn = element_loads(Vx * (1.0 - a), Vy * (1.0 + ap), ch_[k],
                                                        theta, rho, clr, cdr, cmr, spec)
         out[0, k] = phi

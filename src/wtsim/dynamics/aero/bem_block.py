@@ -109,6 +109,9 @@ class BEMAeroParams(Params):
         "in-plane wind (report eq. 4.29); see wtsim.dynamics.aero.bem")
     tip_loss: bool = True
     hub_loss: Literal["aerodyn", "report", "off"] = "aerodyn"
+    fixed_inductions: bool = Field(default=True, description="an element on the tip or hub radius (loss "
+                                   "factor 0) takes AeroDyn's fixed inductions a = 1, a' = 0; false: solved "
+                                   "with F clipped, as CCBlade (see bem.fixed_induction)")
     drag_in_axial_induction: bool = True
     drag_in_tangential_induction: bool = True
     tangential_induction: bool = True
@@ -177,8 +180,11 @@ class BEMAeroParams(Params):
         if self.hub_radius_m >= self.tip_radius_m:
             raise ValueError("hub_radius_m must be below tip_radius_m")
         s = self.element_s_m
-        if np.any(np.diff(s) <= 0) or s[0] <= self.hub_radius_m or s[-1] >= self.tip_radius_m:
-            raise ValueError("element positions must increase strictly inside (hub radius, tip radius)")
+        tol = 1e-9 * self.tip_radius_m
+        if (np.any(np.diff(s) <= 0) or s[0] < self.hub_radius_m - tol
+                or s[-1] > self.tip_radius_m + tol):
+            raise ValueError("element positions must increase strictly within [hub radius, tip radius] "
+                             "(an element on either radius: bem.fixed_induction)")
         if np.any(self.element_width_m <= 0) or np.any(self.chord_m <= 0):
             raise ValueError("element widths and chords must be > 0")
         return self
@@ -302,6 +308,7 @@ class BEMAero(Block):
         head[K.P_PSI2] = p.schepers_psi2_rad
         head[K.P_TIPLOSS] = 1.0 if p.tip_loss else 0.0
         head[K.P_HUBLOSS] = {"off": 0, "aerodyn": 1, "report": 2}[p.hub_loss]
+        head[K.P_FIXIND] = 1.0 if p.fixed_inductions else 0.0
         head[K.P_AIDRAG] = 1.0 if p.drag_in_axial_induction else 0.0
         head[K.P_TIDRAG] = 1.0 if p.drag_in_tangential_induction else 0.0
         head[K.P_TANIND] = 1.0 if p.tangential_induction else 0.0

@@ -16,10 +16,12 @@ so the element loads (per unit span, evaluated at the interval centre, times the
 interval width) map one-to-one onto the structural load points.  The report's
 typical value is N = 14, the default here; N is configurable (>= 3).  Two more
 layouts are offered: ``"uniform"`` (N equal intervals, centres in their middle)
-and ``"aerodyn_nodes"`` (the AeroDyn stations themselves, with trapezoidal
-weights and zero load at the hub and tip radii -- the integration CCBlade
-applies to the AeroDyn nodes; stations at the hub or tip radius, whose load is
-zero, are dropped).
+and ``"aerodyn_nodes"`` (the AeroDyn stations themselves, all of them, with
+trapezoidal weights: AeroDyn's line mesh of loads per unit length, linear between
+its nodes; where the stations stop short of the root or the tip, a zero load there,
+as CCBlade integrates).  A station on the tip or hub radius has AeroDyn's fixed
+inductions in the BEM (:func:`wtsim.dynamics.aero.bem.fixed_induction`); the C_P
+table, which follows CCBlade, leaves such stations out.
 
 Geometry: ``span`` is measured from the blade root along the (coned) pitch axis,
 as AeroDyn's ``BlSpn``; ``s = R_hub + span`` is the distance from the rotor apex
@@ -136,13 +138,18 @@ def element_layout(blade_span_m: float, n_elements: int = 14, layout: str = "str
         if station_span_m is None:
             raise ValueError("the aerodyn_nodes layout needs the station spans")
         st = np.asarray(station_span_m, float)
-        full = np.concatenate([[span0_m], st, [span0_m + blade_span_m]])
+        end = span0_m + blade_span_m
+        keep = (st >= span0_m - 1e-9) & (st <= end + 1e-9)
+        st = st[keep]
+        # zero-load end points where the stations stop short of the root or the tip
+        lo = [span0_m] if st[0] > span0_m + 1e-9 else []
+        hi = [end] if st[-1] < end - 1e-9 else []
+        full = np.concatenate([lo, st, hi])
         wfull = np.zeros(full.size)
         seg = np.diff(full)
         wfull[:-1] += 0.5 * seg
         wfull[1:] += 0.5 * seg
-        inner = (st > span0_m + 1e-9) & (st < span0_m + blade_span_m - 1e-9)
-        return st[inner], wfull[1:-1][inner]
+        return st, wfull[len(lo):full.size - len(hi)]
     raise ValueError(f"unknown element layout {layout!r} (structural, uniform, aerodyn_nodes)")
 
 

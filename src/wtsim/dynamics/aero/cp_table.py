@@ -60,7 +60,8 @@ def compute_cp_table_with_states(turbine, tsr_grid, pitch_grid_rad, wind_m_s: fl
                                  hub_height_m: float | None = None, polar_method: str = "linear",
                                  tilt_rad: float | None = None, precone_rad: float | None = None,
                                  hub_loss: int | str = "aerodyn", tip_loss: bool = True,
-                                 drag_in_induction: bool = True, tangential_induction: bool = True):
+                                 drag_in_induction: bool = True, tangential_induction: bool = True,
+                                 fixed_inductions: bool = False):
     """As :func:`compute_cp_table`, plus the element state counts (n_tsr, n_pitch, 6):
     how many element evaluations (over sectors) ended in each BEM state flag."""
     deck = turbine.deck
@@ -82,15 +83,25 @@ def compute_cp_table_with_states(turbine, tsr_grid, pitch_grid_rad, wind_m_s: fl
         raise ValueError("tsr_grid and pitch_grid_rad must be non-empty 1-D arrays")
     if not wind_m_s > 0:
         raise ValueError("wind_m_s must be > 0")
-    s = el.s_m
-    sigma = 3.0 * el.chord_m / (2.0 * np.pi * s)
+    # CCBlade solves between the hub and the tip and integrates to zero loads there: without
+    # AeroDyn's fixed inductions, stations on the hub or tip radius are left out
+    on = np.ones(el.s_m.size, bool) if fixed_inductions else (
+        (el.s_m > deck.hub_radius_m + 1e-9) & (el.s_m < deck.tip_radius_m - 1e-9))
+    s = np.ascontiguousarray(el.s_m[on])
+    sigma = 3.0 * el.chord_m[on] / (2.0 * np.pi * s)
+    G = el.cl.shape[1]
+
+    def rows(c):
+        return np.ascontiguousarray(c[on].reshape(-1, G).ravel())
+
     cp, ct, cq, flags = K.steady_rotor_coefficients(
-        tsr, pitch, float(wind_m_s), s, el.radius_m, el.width_m, el.chord_m, el.twist_rad, sigma,
-        np.ascontiguousarray(el.cl.ravel()), np.ascontiguousarray(el.cd.ravel()),
-        np.ascontiguousarray(el.cm.ravel()), el.table.grid.spec, float(deck.air_density_kg_m3),
+        tsr, pitch, float(wind_m_s), s, np.ascontiguousarray(el.radius_m[on]),
+        np.ascontiguousarray(el.width_m[on]), np.ascontiguousarray(el.chord_m[on]),
+        np.ascontiguousarray(el.twist_rad[on]), sigma,
+        rows(el.cl), rows(el.cd), rows(el.cm), el.table.grid.spec, float(deck.air_density_kg_m3),
         float(deck.tip_radius_m), float(deck.hub_radius_m), float(el.precone_rad), float(tilt),
         float(shear_exponent), float(hub_height_m), int(n_sectors), bool(tip_loss), int(hub_mode),
-        bool(drag_in_induction), bool(drag_in_induction), bool(tangential_induction))
+        bool(drag_in_induction), bool(drag_in_induction), bool(tangential_induction), bool(fixed_inductions))
     perf = RotorPerformance(pitch.copy(), tsr.copy(), np.array([float(wind_m_s)]), cp, ct, cq)
     for a in (perf.pitch_rad, perf.tsr, perf.wind_m_s, perf.cp, perf.ct, perf.cq):
         a.setflags(write=False)
@@ -106,7 +117,9 @@ def compute_cp_table(turbine, tsr_grid, pitch_grid_rad, wind_m_s: float = 11.4, 
     Twr2Shft), ``polar_method`` ("linear" or "ccblade_spline"), ``tilt_rad``
     (hub lifted positive; default -ShftTilt), ``precone_rad``, ``hub_loss``
     ("off", "aerodyn" = AeroDyn/CCBlade, "report" = eq. 4.31 as printed), ``tip_loss``,
-    ``drag_in_induction``, ``tangential_induction``."""
+    ``drag_in_induction``, ``tangential_induction``, ``fixed_inductions`` (False: a node
+    on the tip radius is solved as CCBlade does, which ROSCO's tables come from; True:
+    AeroDyn's a = 1 there, as the time-domain BEM block, :func:`wtsim.dynamics.aero.bem.fixed_induction`)."""
     return compute_cp_table_with_states(turbine, tsr_grid, pitch_grid_rad, wind_m_s, **options)[0]
 
 
