@@ -11,7 +11,7 @@ power 2 %, pitch 0.5 deg, RotThrust 3 %, TTDspFA / OoPDefl1 / TwrBsMyt / RootMyc
 Like for like with the reference: the blade torsion is locked as in the deck's ElastoDyn
 (``blade_torsion: elastodyn``, the default) and the BEM evaluates the deck's AeroDyn blade
 nodes (``aero: layout: aerodyn_nodes``; the default layout, one aero element per structural
-element, converts 1 % more power: at 8 m/s +3.1 % instead of +1.9 %).
+element, converts 2 % more power: at 8 m/s +3.1 % instead of +1.3 %).
 
 The flexible blade reaches the BEM as element speeds, setting angles and elastic cone
 angles (the bending slope tilts each element's normal flow, as AeroDyn orients its BEM by
@@ -24,7 +24,7 @@ wtsim did the same, OoPDefl1 was 0.16-0.21 m above OpenFAST's at every wind spee
 20 m/s, +29 % at 24 m/s) and IPDefl1 17 % below; now 20 m/s is within 1 %.
 
 What is left in region 2 grows with the wind speed: at the same TSR the rigid BEM's C_P
-rises from 0.455 at 6 m/s to 0.460 at 10 m/s, through the Prandtl-Glauert factor of the
+rises from 0.452 at 6 m/s to 0.456 at 10 m/s, through the Prandtl-Glauert factor of the
 unsteady airfoil model's cap on the DU sections' normal force (C_nalpha/beta (alpha -
 alpha0), AeroDyn's ``Get_f_from_Lookup`` clips f at 1 the same way), while OpenFAST's falls
 from 0.451 to 0.445.

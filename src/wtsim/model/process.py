@@ -90,7 +90,7 @@ class AeroSpec(Strict):
     layout: Literal["structural", "aerodyn_nodes"] = Field(
         "structural", description="where the BEM evaluates the blade: structural: one aero element per "
         "structural element (n_elements); aerodyn_nodes: at the nodes of the deck's AeroDyn blade file, as "
-        "OpenFAST (like for like with it, 1 % less C_P on the NREL 5-MW; 18 nodes cost 5 us more a step; the "
+        "OpenFAST (like for like with it, 2 % less C_P on the NREL 5-MW; 19 nodes cost 5 us more a step; the "
         "flexible structure gets the loads mapped onto its elements, conserving force and moment)")
     dynamic_inflow: bool = Field(True, description="ECN differential-equation dynamic inflow (eq. 4.28)")
     oblique_model: Literal["glauert", "schepers"] = Field("schepers", description="skewed-wake induction variation")

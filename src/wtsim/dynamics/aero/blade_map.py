@@ -3,9 +3,10 @@
 The report couples the aerodynamic conversion (section 4.2) and the structural dynamic
 system (section 4.1) element by element, one aero element per structural element.  An
 OpenFAST deck evaluates its aerodynamics at the nodes of its AeroDyn blade file instead
-(NREL 5-MW: 18 nodes inside the blade, refined towards the tip) and maps the loads onto the
-structure; evaluated on the 14 structural elements, the same BEM gives 1 % more power
-at TSR 7.4 (the steep tip-loss fall-off is integrated differently).  These two blocks
+(NREL 5-MW: 19 nodes from the root to the tip, refined towards the tip) and maps the loads
+onto the structure; evaluated on the 14 structural elements, the same BEM gives 2 % more
+power at TSR 7.4 (the steep tip-loss fall-off is integrated differently, and no element
+lies on the tip radius, where AeroDyn's fixed inductions load the tip node).  These two blocks
 let the BEM run on the deck's nodes (process ``aero: layout: aerodyn_nodes``) while the
 structural model keeps its element layout:
 
