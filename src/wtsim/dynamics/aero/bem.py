@@ -1001,7 +1001,7 @@ def _rotor_eval(xind, u, p, y, write_y, work):
                 phi_s, a_s, ap_s, F_s, flag = steady_element(
                     Vx, Vy, s, sigma, theta, R_tip, R_hub, B, clr, cdr, cmr, spec,
                     tip_loss, hub_mode, ai_drag, ti_drag, tan_ind, fixed_ind)
-                ui = a_s * Vx * (1.0 + K)
+                ui = Vx if fixed else a_s * Vx * (1.0 + K)
                 ap = ap_s
                 F = F_s
                 work[8 * N + k] += a_s * Vx / 3.0
