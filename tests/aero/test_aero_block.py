@@ -125,10 +125,18 @@ def test_per_blade_wind_variant(nrel5mw, aero):
         aero.input_vector([11.0, 12.0, 13.0], 1.0, 0.0)
 
 
+@pytest.fixture(scope="module")
+def aero_nodes(nrel5mw):
+    """The BEM on the deck's AeroDyn nodes: fixed-induction elements on the hub and tip radius."""
+    return BEMAero.from_turbine(nrel5mw, unsteady_airfoil=False, layout="aerodyn_nodes")
+
+
+@pytest.mark.parametrize("layout", ["aero", "aero_nodes"])
 @pytest.mark.parametrize("yaw_deg", [0.0, 25.0])
-def test_robust_over_operating_range(nrel5mw, aero, yaw_deg):
+def test_robust_over_operating_range(request, layout, yaw_deg):
     """TSR 2-14 x pitch -5..30 deg: equilibrium found, outputs finite, states
     reported; a start far from equilibrium stays finite."""
+    aero = request.getfixturevalue(layout)
     p = aero.pack_params()
     U = 10.0
     flags_seen = set()
@@ -153,7 +161,9 @@ def test_robust_over_operating_range(nrel5mw, aero, yaw_deg):
     assert {0, 1, 4} <= flags_seen
 
 
-def test_degenerate_inputs_do_not_fail(aero):
+@pytest.mark.parametrize("layout", ["aero", "aero_nodes"])
+def test_degenerate_inputs_do_not_fail(request, layout):
+    aero = request.getfixturevalue(layout)
     p = aero.pack_params()
     y = np.zeros(aero.n_outputs())
     for U, om in ((0.0, 0.0), (0.0, 1.2), (10.0, 0.0), (-5.0, 1.0), (60.0, 2.0)):
