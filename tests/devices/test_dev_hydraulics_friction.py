@@ -94,6 +94,43 @@ def test_two_storage_charging_is_stiff_stable_and_conserves_flow():
     assert p_s > 150e5
 
 
+@pytest.mark.parametrize("which", ["yaw", "hss_brake"])
+def test_two_storage_step_warm_start_finds_the_cold_root(which):
+    """The backward-Euler solve starts from the pressure before the step (``_solve``'s
+    ``guess``); it must land on the root the search over the whole [0, hi] finds, to the
+    solver's tolerance: along a charge at rated speed with the relief valve cycling, a
+    discharge through the open control valve, and the stopped pump whose pump-side
+    pressure sits at the shut-off pressure of its coasting speed, near zero on the pump
+    curve's infinite slope (where the cold search took some 90 residuals a step)."""
+    from wtsim.devices.hydraulics import TS_N, TS_P0UV, _pump_side_pressure, _solve
+
+    spec = getattr(DEV, which)
+    pc = derive_pump(spec.pump, derive_motor(spec.pump_motor), 400.0, 50.0)
+    ts = derive_two_storage(spec.hydraulics, spec.pump, 1e-11).array()
+    pump = pc.array()
+    out = np.zeros(8)
+    a, b = np.empty(TS_N + 7), np.empty(TS_N + 7)
+    a[:TS_N] = ts
+    b[:TS_N] = ts
+    p_p = p_s = relief = 0.0
+    n = 0
+    for omega, valve, steps in ((pc.omega_rat_rad_s, 0.0, 1500), (0.0, 1.0, 300), (1e-6, 0.0, 3000)):
+        for _ in range(steps):
+            for state in (0.0, 1.0):                     # both relief-valve openings
+                warm = _pump_side_pressure(p_p, p_s, 0.01, omega, pump, ts, state, valve, a, b)
+                r = omega / pump[2]
+                hi = max(p_p, pump[1] * r * r, p_s + ts[TS_P0UV]) + 1.0
+                a[TS_N], a[TS_N + 2], a[TS_N + 3], a[TS_N + 4], a[TS_N + 5], a[TS_N + 6] = (
+                    p_p, 0.01, omega, state, p_s, valve)
+                cold = _solve(2, 0.0, hi, a, pump, b, 1e-11, -1.0)       # no guess: the whole bracket
+                assert warm == pytest.approx(cold, rel=1e-9, abs=2e-11 * (hi + 1.0)), (omega, valve, p_p, p_s)
+                n += 1
+            relief = two_storage_step(p_p, p_s, 0.01, omega, pump, ts, relief, valve, out)
+            p_p, p_s = out[0], out[1]
+    assert n == 2 * 4800
+    assert 0.0 < p_p < 1e-6                 # the stopped pump's side at its shut-off pressure
+
+
 def test_friction_sticks_below_and_breaks_away_above_the_stick_level():
     t_c, f_st, j, h, dq = 1000.0, 1.2, 50.0, 0.01, 1e-4
     om, st = 0.0, 0

@@ -40,8 +40,11 @@ infinite slope at shut-off), so every step is backward Euler.  Each storage
 balance is monotone in its own pressure and solved by a bracketed Illinois
 iteration; in the two-storage circuit the system side is eliminated for a given
 pump-side pressure, which leaves one increasing residual (exact coupling, also in
-the steady-state limit).  Switch states (relief hysteresis, valve position) are
-held over a step.
+the steady-state limit).  The iteration starts by bracketing the pressure before the
+step (a quiet circuit's root lies next to it); a stopped pump's side otherwise cost
+some 90 residuals a step, its shut-off pressure near zero on the pump curve's
+infinite slope.  Switch states (relief hysteresis, valve position) are held over a
+step.
 
 References: report 2.2 and 3.1-3.5; H.E. Merritt, "Hydraulic Control Systems",
 Wiley 1967, ch. 3-5 (lumped hydraulic capacitance and orifice/laminar
@@ -148,18 +151,61 @@ def _resid(kind, x, a, pump, b):
 
 
 @njit(cache=True)
-def _solve(kind, lo, hi, a, pump, b, tol):
+def _solve(kind, lo, hi, a, pump, b, tol, guess):
     """Root of the increasing residual ``kind`` on [lo, hi] (Illinois / regula falsi),
-    to a bracket of ``tol`` (abs(hi) + 1); ``hi`` is doubled until it brackets."""
+    to a bracket of ``tol`` (abs(hi) + 1); ``hi`` is doubled until it brackets.
+
+    ``guess`` (the pressure before the step) is bracketed first, in steps growing by 8
+    from the tolerance (or 1e-6 |guess|): a quiet circuit's root lies next to it.  From
+    the whole [0, hi] the iteration took some 90 residuals where a stopped pump's
+    shut-off pressure lies near zero on the pump curve's infinite slope."""
     flo = _resid(kind, lo, a, pump, b)
     if flo >= 0.0:
         return lo
-    fhi = _resid(kind, hi, a, pump, b)
-    k = 0
-    while fhi <= 0.0 and k < 60:
-        hi = 2.0 * hi + 1.0
+    fhi = 0.0
+    have_hi = False
+    if lo < guess < hi:
+        fg = _resid(kind, guess, a, pump, b)
+        if fg == 0.0:
+            return guess
+        d = max(1e-6 * abs(guess), 0.5 * tol * (abs(guess) + 1.0))
+        if fg < 0.0:
+            lo, flo = guess, fg
+            for _ in range(24):
+                x = guess + d
+                if x >= hi:
+                    break
+                fx = _resid(kind, x, a, pump, b)
+                if fx == 0.0:
+                    return x
+                if fx > 0.0:
+                    hi, fhi, have_hi = x, fx, True
+                    break
+                lo, flo = x, fx
+                d *= 8.0
+        else:
+            hi, fhi, have_hi = guess, fg, True
+            for _ in range(24):
+                x = guess - d
+                if x <= lo:
+                    break
+                fx = _resid(kind, x, a, pump, b)
+                if fx == 0.0:
+                    return x
+                if fx < 0.0:
+                    lo, flo = x, fx
+                    break
+                hi, fhi = x, fx
+                d *= 8.0
+        if have_hi and hi - lo <= tol * (abs(hi) + 1.0):
+            return lo - flo * (hi - lo) / (fhi - flo)
+    if not have_hi:
         fhi = _resid(kind, hi, a, pump, b)
-        k += 1
+        k = 0
+        while fhi <= 0.0 and k < 60:
+            hi = 2.0 * hi + 1.0
+            fhi = _resid(kind, hi, a, pump, b)
+            k += 1
     side = 0
     x = lo
     for _ in range(200):
@@ -214,7 +260,7 @@ def circuit_pressure_step(p, h, capacity, resistance, leak_flow, pre_pressure, o
     a[5] = omega
     r = omega / pump[2]
     hi = max(p, pump[1] * r * r, pre_pressure) + 1.0
-    return _solve(0, 0.0, hi, a, pump, a, 1e-12)
+    return _solve(0, 0.0, hi, a, pump, a, 1e-12, p)
 
 
 def circuit_working_point(omega: float, resistance: float, leak_flow: float, pre_pressure: float,
@@ -293,20 +339,26 @@ def _system_pressure(p_p, p_sn, h, valve_pos, a, pump):
     r0 = _sys_resid(0.0, p_p, p_sn, h, valve_pos, a)
     if r0 >= 0.0:
         return 0.0
-    bp = np.empty(5)
-    nb = 0
+    # the breakpoints inside (0, hi) in increasing order (three at most), then hi: as
+    # scalars (no allocation or sort: this runs in every residual of the pump-side solve)
     g = valve_pos * a[TS_GSV]
-    for v in (p_p - a[TS_P0UV] - a[TS_UVMAX] / a[TS_GUV], p_p - a[TS_P0UV],
-              a[TS_SVMAX] / g if g > 0.0 else -1.0):
-        if 0.0 < v < hi:
-            bp[nb] = v
-            nb += 1
-    bp[nb] = hi
-    nb += 1
-    bp[:nb].sort()
+    v1 = p_p - a[TS_P0UV] - a[TS_UVMAX] / a[TS_GUV]
+    v2 = p_p - a[TS_P0UV]
+    v3 = a[TS_SVMAX] / g if g > 0.0 else -1.0
+    b1 = v1 if 0.0 < v1 < hi else hi
+    b2 = v2 if 0.0 < v2 < hi else hi
+    b3 = v3 if 0.0 < v3 < hi else hi
+    if b1 > b2:
+        b1, b2 = b2, b1
+    if b2 > b3:
+        b2, b3 = b3, b2
+    if b1 > b2:
+        b1, b2 = b2, b1
     lo, rlo = 0.0, r0
-    for i in range(nb):
-        x = bp[i]
+    for i in range(4):
+        x = b1 if i == 0 else (b2 if i == 1 else (b3 if i == 2 else hi))
+        if i > 0 and x <= lo:
+            continue                      # a repeated breakpoint, or hi again
         rx = _sys_resid(x, p_p, p_sn, h, valve_pos, a)
         if rx >= 0.0:
             return lo - rlo * (x - lo) / (rx - rlo)
@@ -326,7 +378,7 @@ def _pump_side_pressure(p_p, p_s, h, omega, pump, ts, relief, valve_pos, a, b):
     a[TS_N + 4] = relief
     a[TS_N + 5] = p_s
     a[TS_N + 6] = valve_pos
-    return _solve(2, 0.0, hi, a, pump, b, 1e-11)
+    return _solve(2, 0.0, hi, a, pump, b, 1e-11, p_p)
 
 
 @njit(cache=True)
