@@ -46,6 +46,7 @@ from pathlib import Path
 import numpy as np
 
 from wtsim.errors import WiringError
+from wtsim.jit_cache import cache_base, source_digest
 from wtsim.sim.block import Block
 from wtsim.sim.store import StateStore
 
@@ -59,8 +60,7 @@ class Port:
 
 
 def _cache_dir() -> Path:
-    d = os.environ.get("WTSIM_CACHE_DIR")
-    base = Path(d) if d else Path.home() / ".cache" / "wtsim" / "jit"
+    base = cache_base()
     base.mkdir(parents=True, exist_ok=True)
     return base
 
@@ -349,7 +349,9 @@ class Diagram:
 
 
 def _kernel_fingerprint(kernels) -> str:
-    h = hashlib.sha256()
+    """The package's source digest (the kernels inline functions of other modules) and the
+    files of kernels defined outside it."""
+    h = hashlib.sha256(source_digest().encode())
     files = set()
     for fn in kernels:
         if fn is None:
