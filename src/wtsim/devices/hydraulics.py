@@ -168,35 +168,28 @@ def _solve(kind, lo, hi, a, pump, b, tol, guess):
         fg = _resid(kind, guess, a, pump, b)
         if fg == 0.0:
             return guess
-        d = max(1e-6 * abs(guess), 0.5 * tol * (abs(guess) + 1.0))
-        if fg < 0.0:
+        # step away from the guess towards the root (up if the residual there is negative)
+        # until the residual changes sign; each point narrows the bracket on its side
+        up = fg < 0.0
+        if up:
             lo, flo = guess, fg
-            for _ in range(24):
-                x = guess + d
-                if x >= hi:
-                    break
-                fx = _resid(kind, x, a, pump, b)
-                if fx == 0.0:
-                    return x
-                if fx > 0.0:
-                    hi, fhi, have_hi = x, fx, True
-                    break
-                lo, flo = x, fx
-                d *= 8.0
         else:
             hi, fhi, have_hi = guess, fg, True
-            for _ in range(24):
-                x = guess - d
-                if x <= lo:
-                    break
-                fx = _resid(kind, x, a, pump, b)
-                if fx == 0.0:
-                    return x
-                if fx < 0.0:
-                    lo, flo = x, fx
-                    break
-                hi, fhi = x, fx
-                d *= 8.0
+        d = max(1e-6 * abs(guess), 0.5 * tol * (abs(guess) + 1.0))
+        for _ in range(24):
+            x = guess + d if up else guess - d
+            if x >= hi or x <= lo:
+                break
+            fx = _resid(kind, x, a, pump, b)
+            if fx == 0.0:
+                return x
+            if fx > 0.0:
+                hi, fhi, have_hi = x, fx, True
+            else:
+                lo, flo = x, fx
+            if (fx > 0.0) == up:
+                break                      # the sign changed: bracketed
+            d *= 8.0
         if have_hi and hi - lo <= tol * (abs(hi) + 1.0):
             return lo - flo * (hi - lo) / (fhi - flo)
     if not have_hi:

@@ -352,15 +352,18 @@ def _kernel_fingerprint(kernels) -> str:
     """The package's source digest (the kernels inline functions of other modules) and the
     files of kernels defined outside it."""
     h = hashlib.sha256(source_digest().encode())
+    package = Path(__file__).resolve().parents[1]
     files = set()
     for fn in kernels:
         if fn is None:
             continue
         py = getattr(fn, "py_func", fn)
         try:
-            files.add(inspect.getsourcefile(py))
+            f = inspect.getsourcefile(py)
         except TypeError:
             continue
+        if f and not Path(f).resolve().is_relative_to(package):     # the digest has the package's
+            files.add(f)
     for f in sorted(x for x in files if x):
         h.update(Path(f).read_bytes())
     return h.hexdigest()

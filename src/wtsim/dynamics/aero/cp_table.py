@@ -84,7 +84,9 @@ def compute_cp_table_with_states(turbine, tsr_grid, pitch_grid_rad, wind_m_s: fl
     if not wind_m_s > 0:
         raise ValueError("wind_m_s must be > 0")
     # CCBlade solves between the hub and the tip and integrates to zero loads there: without
-    # AeroDyn's fixed inductions, stations on the hub or tip radius are left out
+    # AeroDyn's fixed inductions, stations exactly on the hub or tip radius are left out.  A
+    # station just inside (the NREL 5-MW's 61.4999 m, which bem.fixed_induction counts as on
+    # the tip) stays: CCBlade solves it with F clipped, and so do ROSCO's tables
     on = np.ones(el.s_m.size, bool) if fixed_inductions else (
         (el.s_m > deck.hub_radius_m + 1e-9) & (el.s_m < deck.tip_radius_m - 1e-9))
     s = np.ascontiguousarray(el.s_m[on])
