@@ -16,7 +16,8 @@ import argparse
 import tempfile
 from pathlib import Path
 
-from wtsim.control.discon import DisconController, prepare_rosco_param_file, redirect_fd_stdout, rosco_paths
+from wtsim.control.discon import DisconController
+from wtsim.control.discon_library import prepare_rosco_param_file, redirect_fd_stdout, rosco_paths
 from wtsim.control.udp import UdpControllerClient
 
 

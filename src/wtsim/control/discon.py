@@ -1,4 +1,4 @@
-"""External Bladed-style DISCON controllers (e.g. ROSCO) called through ctypes.
+"""External Bladed-style DISCON controllers (e.g. ROSCO) called through ctypes: the adapter.
 
 Implements the host side of the legacy Bladed DLL interface
 ``void DISCON(float *avrSWAP, int *aviFAIL, const char *accINFILE,
@@ -9,301 +9,57 @@ char *avcOUTNAME, char *avcMSG)`` the way OpenFAST's ServoDyn does it
 
 Layers
 ------
-* :class:`DisconLibrary`: the raw ctypes layer.  Each instance loads its *own copy*
-  of the shared library (ROSCO keeps its state in module variables of the loaded
-  library and refuses a second first call), after preloading any vendored runtime
-  libraries of a wheel (``<pkg>.libs``, e.g. ROSCO's libgfortran) with RTLD_GLOBAL.
-* :class:`DisconController`: the adapter between the simulator's measurement and
-  command vectors (:mod:`wtsim.control.interface`) and the swap array
-  (:mod:`wtsim.control.swap`, looked up by name: no record numbers in this module).
-  Every foreign call goes through one compiled call, :func:`discon_call` (records
+* :class:`~wtsim.control.discon_library.DisconLibrary` (:mod:`wtsim.control.discon_library`):
+  the raw ctypes layer, one private copy of the shared library per instance.
+* :class:`DisconController` (this module): the adapter between the simulator's
+  measurement and command vectors (:mod:`wtsim.control.interface`) and the swap array
+  (:mod:`wtsim.control.swap`, looked up by name: no record numbers in this module; the
+  record tables and protocol constants are :mod:`wtsim.control.discon_records`).
+  Every foreign call goes through one compiled call,
+  :func:`~wtsim.control.discon_ffi.discon_call` (:mod:`wtsim.control.discon_ffi`: records
   filled for the status, aviFAIL/avcMSG reset, the call timed on CLOCK_MONOTONIC into
   ``call_count`` / ``call_time_s``, so the simulator reports the controller's own cost
-  apart from the plant's); the time-step call :func:`discon_sample` adds the read-back
-  and the host-side checks and returns a code that one Python handler,
+  apart from the plant's); the time-step call :func:`~wtsim.control.discon_ffi.discon_sample`
+  adds the read-back and the host-side checks and returns a code that one Python handler,
   :meth:`DisconController.sample_result`, turns into a note or a typed error
   (:class:`DisconFailure`, :class:`DisconProtocolError`).  The plant's step calls
-  :func:`discon_sample` from compiled code through the addresses in
-  :attr:`DisconController.call_args` (:class:`wtsim.control.external.DisconBlock`).
-* Helpers: :func:`rosco_paths`, :func:`prepare_rosco_param_file`,
-  :func:`redirect_fd_stdout` (ROSCO prints through Fortran unit 6 = fd 1).
+  :func:`~wtsim.control.discon_ffi.discon_sample` from compiled code through the addresses
+  in :attr:`DisconController.call_args` (:class:`wtsim.control.external.DisconBlock`).
+* Helpers (:mod:`wtsim.control.discon_library`): ``rosco_paths``,
+  ``prepare_rosco_param_file``, ``redirect_fd_stdout`` (ROSCO prints through Fortran
+  unit 6 = fd 1).
 """
 from __future__ import annotations
 
-import contextlib
 import ctypes
-import importlib.util
-import io
 import math
 import os
-import shutil
-import sys
-import tempfile
-import weakref
-from collections.abc import Callable, Iterator, Mapping
-from typing import NoReturn
+from collections.abc import Mapping
 from pathlib import Path
+from typing import NoReturn
 
 import numpy as np
-from numba import carray, njit
 
 from wtsim.control import swap
-from wtsim.control.interface import CMD, COMMANDS, MEAS, MEASUREMENTS, N_BLADES, N_CMD, N_MEAS
+from wtsim.control.discon_ffi import (A_CLOCK, A_CV, A_FAIL, A_FN, A_HV, A_INFILE, A_IV, A_LAST_MEAS, A_MSG,
+                                      A_N_CV, A_N_IV, A_OUTNAME, A_ROOT, A_ROOT_LEN, A_STATS, A_SWAP,
+                                      A_TIMESPEC, CALL_CLOSED, CALL_OK, CALL_REJECTED, N_ARGS, _compile_calls,
+                                      _swap_retrieve, discon_call, discon_sample)
+from wtsim.control.discon_library import DisconLibrary
+from wtsim.control.discon_records import (BRAKE_VALUES, CONTACTOR_VALUES, DT_RTOL, INDIVIDUAL_PITCH_DEMANDS,
+                                          MEASUREMENT_RECORDS, MSG_CHARS, OUTNAME_SUFFIX,
+                                          PER_BLADE_MEASUREMENTS, PITCH_COLLECTIVE, PITCH_INDIVIDUAL,
+                                          PITCH_POSITION_ACTUATOR, SETTING_RECORDS, STATUS_FINAL_CALL,
+                                          STATUS_FIRST_CALL, STATUS_TIME_STEP, YAW_FLAG_VALUES,
+                                          YAW_RATE_CONTROL, _DYNAMIC_RECORDS, measurement_slice, nint,
+                                          quantity)
+from wtsim.control.interface import CMD, MEAS, MEASUREMENTS, N_BLADES, N_CMD, N_MEAS
 from wtsim.errors import ControllerError
-from wtsim.numerics.ffi import (CLOCK_GETTIME_ADDRESS, address_of, call_void_p5, f32_ptr, f64_ptr,
-                                function_address, i32_ptr, i64_ptr, monotonic_ns, u8_ptr)
-
-# --------------------------------------------------------------------------------------
-# constants of the protocol (record numbers live in wtsim.control.swap)
-
-STATUS_FIRST_CALL = 0
-STATUS_TIME_STEP = 1
-STATUS_FINAL_CALL = -1
-
-MSG_CHARS = 1024
-"""Characters of the MESSAGE argument (OpenFAST ``ErrMsgLen``); the buffer and
-record 49 hold one more for the terminating NUL, as ServoDyn."""
-
-PITCH_COLLECTIVE = 0
-PITCH_INDIVIDUAL = 1
-YAW_RATE_CONTROL = 0
-PITCH_POSITION_ACTUATOR = 0
-CONTACTOR_VALUES = frozenset({0, 1})
-BRAKE_VALUES = frozenset({0, 1, 16})
-BRAKE_TORQUE_FROM_RECORD = 16
-YAW_FLAG_VALUES = frozenset({0.0, 4.0})
-
-OUTNAME_SUFFIX = ".SrvD"
-"""OpenFAST sends ``<OutFileRoot>.SrvD`` as avcOUTNAME (FAST_Subs.f90)."""
-
-DT_RTOL = 1e-9
-"""Relative tolerance of the "controller interval is an integer multiple of the
-simulation step" check (ServoDyn uses EqualRealNos on the same product)."""
-
-# measurement -> swap records (one record per element), keyed by the measurement's
-# quantity: its interface name without the ``meas_`` sensor prefix
-MEASUREMENT_RECORDS: dict[str, tuple[str, ...]] = {
-    "gen_speed_rad_s": ("gen_speed",),
-    "rotor_speed_rad_s": ("rotor_speed",),
-    "blade_pitch_rad": ("blade1_pitch", "blade2_pitch", "blade3_pitch"),
-    "gen_torque_n_m": ("gen_torque",),
-    "elec_power_w": ("elec_power",),
-    "shaft_power_w": ("shaft_power",),
-    "hub_wind_speed_m_s": ("hub_wind_speed",),
-    "yaw_error_rad": ("yaw_error",),
-    "nacelle_yaw_rad": ("nacelle_yaw_from_north",),
-    "rotor_azimuth_rad": ("rotor_azimuth",),
-    "tower_top_acc_fa_m_s2": ("tower_top_acc_fa",),
-    "tower_top_acc_ss_m_s2": ("tower_top_acc_ss",),
-    "blade_root_moop_n_m": ("blade1_root_moop", "blade2_root_moop", "blade3_root_moop"),
-    "blade_root_moip_n_m": ("blade1_root_moip", "blade2_root_moip", "blade3_root_moip"),
-    "lss_torque_n_m": ("lss_torque",),
-}
-"""Which avrSWAP record each element of each measurement goes to.  Blade records
-beyond ``n_blades`` are not sent."""
-
-PER_BLADE_MEASUREMENTS = frozenset({"blade_pitch_rad", "blade_root_moop_n_m", "blade_root_moip_n_m"})
-
-MEAS_PREFIX = "meas_"
-
-
-def quantity(signal_name: str) -> str:
-    """Key of :data:`MEASUREMENT_RECORDS` for an interface measurement name."""
-    return signal_name.removeprefix(MEAS_PREFIX)
-
-
-def measurement_slice(key: str) -> slice:
-    """Slice of the measurement vector holding quantity ``key``."""
-    for sig in MEASUREMENTS:
-        if quantity(sig.name) == key:
-            return MEAS[sig.name]
-    raise KeyError(f"no measurement {key!r} in wtsim.control.interface.MEASUREMENTS")
-
-
-INDIVIDUAL_PITCH_DEMANDS = ("blade1_pitch_demand", "blade2_pitch_demand", "blade3_pitch_demand")
-
-SETTING_RECORDS = frozenset({
-    "pitch_setpoint_below_rated", "min_pitch", "max_pitch", "min_pitch_rate", "max_pitch_rate",
-    "power_demand", "optimal_mode_gain", "min_gen_speed", "optimal_mode_max_speed",
-    "gen_speed_demand_above_rated", "gen_torque_demand_above_rated", "pitch_control_mode",
-    "air_density", "average_wind_speed",
-})
-"""Records a user may set through ``extra_records`` (ServoDyn takes them from its
-input file; default 0 as in OpenFAST's NREL-5MW ServoDyn deck)."""
-
-# records the adapter writes itself on every call (never constants)
-_DYNAMIC_RECORDS = frozenset({"status", "current_time", "current_pitch_demand", "gen_contactor"}) | frozenset(
-    r for recs in MEASUREMENT_RECORDS.values() for r in recs)
-
-
-def nint(x: float) -> int:
-    """Fortran NINT: nearest integer, halves away from zero (ServoDyn rounds the
-    flags it reads back with NINT; Python's round() rounds halves to even)."""
-    return int(math.copysign(math.floor(abs(x) + 0.5), x))
-
-
-# ---- compiled host side of a call (the Python path cost ~25 us a call; from the compiled
-# plant step a controller sample now costs no Python at all)
-# packed int vector iv: [n_const, n_meas, i_cur_pitch, i_contactor, i_status, i_time,
-#                        const_idx..., meas_dst..., meas_src..., ret_idx (N_CMD)...,
-#                        pos_contactor, pos_brake, pos_pitch1, i_brake_torque, check_idx (6)...]
-# host vector hv: [last_pitch_demand_1, contactor, status, time, brake_torque_demand, max_log]
-# call arguments (int64, DisconController._args): addresses of the function and of every
-# buffer, see A_* below; stats: [calls, ns inside the foreign function]
-A_FN, A_SWAP, A_FAIL, A_INFILE, A_OUTNAME, A_MSG, A_ROOT, A_ROOT_LEN = range(8)
-A_IV, A_N_IV, A_CV, A_N_CV, A_HV, A_STATS, A_LAST_MEAS, A_CLOCK, A_TIMESPEC = range(8, 17)
-N_ARGS = 17
-
-CALL_OK = 0
-CALL_WARNED = 1        # aviFAIL > 0: a message, the run goes on
-CALL_FAILED = 2        # aviFAIL < 0: the controller failed
-CALL_REJECTED = 3      # a host-side check (ServoDyn CheckDLLReturnValues) rejected a record
-CALL_CLOSED = 4        # the library was unloaded
-_SWAP_SIZE = swap.SWAP_SIZE
-@njit(cache=True)
-def _nint(x):
-    return math.copysign(math.floor(abs(x) + 0.5), x)
-
-
-@njit(cache=True)
-def _swap_fill(s, iv, cv, meas, hv):
-    """Host -> DLL records (ServoDyn Fill_avrSWAP) plus status and time."""
-    nc, nm = iv[0], iv[1]
-    o = 6
-    for j in range(nc):
-        s[iv[o + j]] = cv[j]
-    o += nc
-    for j in range(nm):
-        s[iv[o + j]] = meas[iv[o + nm + j]]
-    s[iv[2]] = hv[0]
-    s[iv[3]] = hv[1]
-    s[iv[4]] = hv[2]
-    s[iv[5]] = hv[3]
-
-
-@njit(cache=True)
-def _swap_retrieve(s, iv, out, hv, n_cmd):
-    """DLL -> host commands (ServoDyn Retrieve_avrSWAP); returns 0, or 1 when a host-side
-    check fails (the Python path then names it)."""
-    nc, nm = iv[0], iv[1]
-    o = 6 + nc + 2 * nm
-    c = o + n_cmd
-    chk = c + 4
-    po, to, nl, yf, ct, br = (s[iv[chk]], s[iv[chk + 1]], s[iv[chk + 2]], s[iv[chk + 3]],
-                              s[iv[chk + 4]], s[iv[chk + 5]])
-    if not (_nint(po) == 0.0 and _nint(to) == 0.0 and _nint(nl) <= hv[5] and (yf == 0.0 or yf == 4.0)
-            and (_nint(ct) == 0.0 or _nint(ct) == 1.0)
-            and (_nint(br) == 0.0 or _nint(br) == 1.0 or _nint(br) == 16.0)):
-        return 1
-    for j in range(n_cmd):
-        out[j] = s[iv[o + j]]
-    contactor = _nint(out[iv[c]])
-    brake = _nint(out[iv[c + 1]])
-    out[iv[c]] = contactor
-    out[iv[c + 1]] = brake
-    hv[1] = contactor
-    hv[0] = out[iv[c + 2]]
-    hv[4] = s[iv[c + 3]] if brake == BRAKE_TORQUE_FROM_RECORD else 0.0
-    return 0
-
-
-@njit(cache=True)
-def discon_call(a, status, t, meas):
-    """The foreign call with the records filled for ``status`` at time ``t`` (ServoDyn
-    Fill_avrSWAP + CallBladedLegacyDLL): resets aviFAIL and avcMSG, restores avcOUTNAME
-    to the root name, times the call into the stats; returns aviFAIL."""
-    s = carray(f32_ptr(a[A_SWAP]), _SWAP_SIZE)
-    iv = carray(i64_ptr(a[A_IV]), a[A_N_IV])
-    cv = carray(f64_ptr(a[A_CV]), a[A_N_CV])
-    hv = carray(f64_ptr(a[A_HV]), 6)
-    hv[2] = status
-    hv[3] = t
-    _swap_fill(s, iv, cv, meas, hv)
-    lm = carray(f64_ptr(a[A_LAST_MEAS]), meas.shape[0])
-    lm[:] = meas
-    fail = carray(i32_ptr(a[A_FAIL]), 1)
-    fail[0] = 0
-    msg = carray(u8_ptr(a[A_MSG]), 1)
-    msg[0] = 0
-    n = a[A_ROOT_LEN]
-    out = carray(u8_ptr(a[A_OUTNAME]), n + 1)
-    root = carray(u8_ptr(a[A_ROOT]), n)
-    out[:n] = root
-    out[n] = 0
-    st = carray(i64_ptr(a[A_STATS]), 2)
-    t0 = monotonic_ns(a[A_CLOCK], a[A_TIMESPEC])
-    call_void_p5(a[A_FN], a[A_SWAP], a[A_FAIL], a[A_INFILE], a[A_OUTNAME], a[A_MSG])
-    st[1] += monotonic_ns(a[A_CLOCK], a[A_TIMESPEC]) - t0
-    st[0] += 1
-    return fail[0]
-
-
-@njit(cache=True)
-def discon_sample(a, t, meas, out):
-    """A time-step call (status 1) with the commands read back into ``out``; returns
-    CALL_OK, CALL_WARNED, CALL_FAILED, CALL_REJECTED or CALL_CLOSED (``out`` is
-    untouched unless OK or WARNED).  The one path of every time-step call: the plant's
-    compiled step (:class:`wtsim.control.external.DisconBlock`) and
-    :meth:`DisconController.step`."""
-    if a[A_FN] == 0:
-        return CALL_CLOSED
-    fail = discon_call(a, 1.0, t, meas)
-    if fail < 0:
-        return CALL_FAILED
-    s = carray(f32_ptr(a[A_SWAP]), _SWAP_SIZE)
-    iv = carray(i64_ptr(a[A_IV]), a[A_N_IV])
-    hv = carray(f64_ptr(a[A_HV]), 6)
-    if _swap_retrieve(s, iv, out, hv, out.shape[0]):
-        return CALL_REJECTED
-    return CALL_WARNED if fail > 0 else CALL_OK
-
-
-_COMPILED = False
-
-
-def _compile_calls() -> None:
-    """Compile (or load from the cache) both call paths now, not at the first call: a
-    controller behind a network bridge must answer its first samples in time."""
-    global _COMPILED
-    if _COMPILED:
-        return
-    from numba import types
-    arr_i, arr_f = types.Array(types.int64, 1, "C"), types.Array(types.float64, 1, "C")
-    discon_call.compile((arr_i, types.float64, types.float64, arr_f))
-    discon_sample.compile((arr_i, types.float64, arr_f, arr_f))
-    _COMPILED = True
-
-
-def _check_tables() -> None:
-    names = [quantity(s.name) for s in MEASUREMENTS]
-    if sorted(MEASUREMENT_RECORDS) != sorted(names):
-        raise AssertionError("MEASUREMENT_RECORDS must map exactly the quantities of interface.MEASUREMENTS; "
-                             f"missing {sorted(set(names) - set(MEASUREMENT_RECORDS))}, "
-                             f"extra {sorted(set(MEASUREMENT_RECORDS) - set(names))}")
-    for s in MEASUREMENTS:
-        recs = MEASUREMENT_RECORDS[quantity(s.name)]
-        if len(recs) != s.size:
-            raise AssertionError(f"{s.name}: {s.size} elements but {len(recs)} records")
-        for r in recs:
-            if swap.record(r).direction != "in":
-                raise AssertionError(f"{s.name}: record {r} is not a host->DLL record")
-    if {s.name for s in COMMANDS} != {"gen_torque_demand_n_m", "pitch_demand_rad", "yaw_rate_demand_rad_s",
-                                      "gen_contactor", "shaft_brake"}:
-        raise AssertionError("interface.COMMANDS changed: update DisconController._retrieve")
-    for n in SETTING_RECORDS:
-        if swap.record(n).direction != "in":
-            raise AssertionError(f"setting record {n} is not a host->DLL record")
-
-
-_check_tables()
+from wtsim.numerics.ffi import CLOCK_GETTIME_ADDRESS, address_of, function_address
 
 
 # --------------------------------------------------------------------------------------
 # errors
-
-class DisconLoadError(ControllerError):
-    """The library file is missing, cannot be loaded, or has no ``DISCON`` symbol."""
-
 
 class DisconFailure(ControllerError):
     """The controller returned aviFAIL < 0; carries its own message."""
@@ -318,195 +74,6 @@ class DisconFailure(ControllerError):
 
 class DisconProtocolError(ControllerError):
     """The controller wrote a value the host rejects (mirrors ServoDyn's checks)."""
-
-
-# --------------------------------------------------------------------------------------
-# loading
-
-_PRELOADED: dict[Path, list[ctypes.CDLL]] = {}
-_FOREIGN_FLUSHERS: list[Callable[[], None]] = []
-_SHLIB_SUFFIXES = (".so", ".dylib", ".dll")
-
-
-def _is_shared_lib(p: Path) -> bool:
-    return p.is_file() and any(suf in p.name for suf in _SHLIB_SUFFIXES)
-
-
-def vendored_lib_dirs(library: Path, depth: int = 4) -> list[Path]:
-    """Wheel-vendored runtime folders for ``library``: ``<parent>/<name>.libs`` for
-    each of the library's first ``depth`` ancestor folders (auditwheel puts the
-    runtime of package ``pkg`` in ``site-packages/pkg.libs``; for
-    ``site-packages/rosco/lib/libdiscon.so`` that is ``site-packages/rosco.libs``)."""
-    out: list[Path] = []
-    for anc in list(library.parents)[:depth]:
-        if anc.parent == anc:
-            break
-        cand = anc.parent / f"{anc.name}.libs"
-        if cand.is_dir():
-            out.append(cand)
-    return out
-
-
-def _preload_order(paths: list[Path]) -> list[Path]:
-    def rank(p: Path) -> int:
-        n = p.name
-        if "quadmath" in n:
-            return 0
-        if "gfortran" in n:
-            return 2
-        return 1
-    return sorted(paths, key=lambda p: (rank(p), p.name))
-
-
-def preload_vendored_libs(library: Path) -> list[Path]:
-    """Load every shared library in the vendored folders of ``library`` with
-    RTLD_GLOBAL (once per process), so a *copy* of ``library`` placed elsewhere
-    resolves its dependencies although its relative RPATH no longer points there.
-    Order: libquadmath, others, libgfortran; then retried until all load (their
-    own dependencies among each other decide).  Returns the folders used."""
-    dirs = vendored_lib_dirs(library)
-    real = library.resolve()
-    if real != library:  # a symlinked install: the RPATH ($ORIGIN) is relative to the real file
-        dirs += [d for d in vendored_lib_dirs(real) if d not in dirs]
-    for d in dirs:
-        if d in _PRELOADED:
-            continue
-        pending = _preload_order([p for p in d.iterdir() if _is_shared_lib(p)])
-        loaded: list[ctypes.CDLL] = []
-        errors: dict[Path, str] = {}
-        while pending:
-            progress = False
-            for p in list(pending):
-                try:
-                    loaded.append(ctypes.CDLL(str(p), mode=ctypes.RTLD_GLOBAL))
-                except OSError as exc:
-                    errors[p] = str(exc)
-                else:
-                    pending.remove(p)
-                    errors.pop(p, None)
-                    progress = True
-            if not progress:
-                detail = "; ".join(f"{p.name}: {errors[p]}" for p in pending)
-                raise DisconLoadError(f"cannot preload the vendored runtime of {library} from {d}: {detail}")
-        _PRELOADED[d] = loaded
-    return dirs
-
-
-def _dlclose(handle: int) -> None:
-    try:
-        import _ctypes
-        closer = getattr(_ctypes, "dlclose", None) or getattr(_ctypes, "FreeLibrary", None)
-    except ImportError:  # pragma: no cover
-        return
-    if closer is not None:
-        closer(handle)
-
-
-class DisconLibrary:
-    """One private copy of a DISCON shared library, loaded with ctypes.
-
-    The file at ``path`` is copied into a fresh temporary folder
-    (:func:`tempfile.mkdtemp`) and that copy is loaded, so every instance has its own
-    static state.  :meth:`close` unloads it and deletes the copy (also done at
-    interpreter exit if forgotten).  ``fn`` is the ``DISCON`` entry point with
-    argtypes ``(float*, int*, char*, char*, char*)`` and no result."""
-
-    def __init__(self, path: str | os.PathLike[str]) -> None:
-        self.path = Path(path).expanduser().absolute()
-        if not self.path.is_file():
-            raise DisconLoadError(f"DISCON library not found: {self.path}")
-        preload_vendored_libs(self.path)
-        tmpdir = tempfile.mkdtemp(prefix="wtsim-discon-")
-        self._cleanup = weakref.finalize(self, shutil.rmtree, tmpdir, True)
-        self.tmpdir = Path(tmpdir)
-        self.loaded_path = self.tmpdir / self.path.name
-        self._dll: ctypes.CDLL | None = None
-        self.fn = None
-        self._gf_flush: list[Callable[[None], None]] = []
-        try:
-            shutil.copy2(self.path, self.loaded_path)
-            self._dll = ctypes.CDLL(str(self.loaded_path), mode=getattr(ctypes, "RTLD_LOCAL", 0))
-        except OSError as exc:
-            self._cleanup()
-            raise DisconLoadError(f"cannot load DISCON library {self.path}: {exc}") from exc
-        try:
-            fn = self._dll["DISCON"]
-        except AttributeError:
-            self.close()
-            raise DisconLoadError(
-                f"DISCON library {self.path} has no symbol 'DISCON' "
-                f"(a Bladed-style controller must export void DISCON(float*, int*, char*, char*, char*))"
-            ) from None
-        fn.argtypes = [ctypes.POINTER(ctypes.c_float), ctypes.POINTER(ctypes.c_int),
-                       ctypes.c_char_p, ctypes.c_char_p, ctypes.c_char_p]
-        fn.restype = None
-        self.fn = fn
-        # gfortran buffers unit 6 when fd 1 is not a terminal: find its flush so
-        # redirect_fd_stdout can empty the buffer before restoring fd 1
-        self._gf_flush = self._fortran_flushers()
-        if self._gf_flush:
-            _FOREIGN_FLUSHERS.append(self.flush_stdout)
-
-    def _fortran_flushers(self) -> list[Callable[[None], None]]:
-        """``_gfortran_flush_i4`` of every libgfortran this library may write through.
-        Its references bind to the global scope first (e.g. a vendored runtime
-        preloaded RTLD_GLOBAL) and to its own dependency tree otherwise; when
-        another wheel loaded a libgfortran of the same soname first, the two are
-        different copies, so both are flushed."""
-        assert self._dll is not None
-        try:
-            own = self._dll["_gfortran_flush_i4"]
-        except AttributeError:
-            return []  # not a gfortran library
-        candidates = [own]
-        with contextlib.suppress(OSError, AttributeError):
-            candidates.insert(0, ctypes.CDLL(None)["_gfortran_flush_i4"])  # global scope
-        found: list[Callable[[None], None]] = []
-        seen: set[int | None] = set()
-        for fn in candidates:
-            addr = ctypes.cast(fn, ctypes.c_void_p).value
-            if addr in seen:
-                continue
-            seen.add(addr)
-            fn.argtypes = [ctypes.c_void_p]
-            fn.restype = None
-            found.append(fn)
-        return found
-
-    @property
-    def loaded(self) -> bool:
-        return self._dll is not None
-
-    def symbol(self, name: str) -> ctypes._CFuncPtr:  # type: ignore[name-defined]
-        """Another exported function of this copy (e.g. a test hook)."""
-        if self._dll is None:
-            raise ControllerError(f"DISCON library {self.path} is closed")
-        try:
-            return self._dll[name]
-        except AttributeError:
-            raise ControllerError(f"DISCON library {self.path} has no symbol {name!r}") from None
-
-    def flush_stdout(self) -> None:
-        """Flush the library's Fortran runtime units (no-op for a C library)."""
-        if self._dll is not None:
-            for flush in self._gf_flush:
-                flush(None)
-
-    def close(self) -> None:
-        """Unload the copy and delete it; idempotent."""
-        if self.flush_stdout in _FOREIGN_FLUSHERS:
-            self.flush_stdout()
-            _FOREIGN_FLUSHERS.remove(self.flush_stdout)
-        if self._dll is not None:
-            handle = self._dll._handle
-            self._dll = None
-            self.fn = None  # type: ignore[assignment]
-            self._gf_flush = []
-            _dlclose(handle)
-        self._cleanup()
-
-    def __repr__(self) -> str:
-        return f"DisconLibrary({str(self.path)!r}, copy={str(self.loaded_path)!r}, loaded={self.loaded})"
 
 
 # --------------------------------------------------------------------------------------
@@ -973,124 +540,3 @@ class DisconController:
                 self.log_channels.append((name.strip(), unit.strip()))
             else:
                 self.log_channels.append((f"LogChan{k + 1}", "Unknown"))
-
-
-# --------------------------------------------------------------------------------------
-# ROSCO helpers
-
-ROSCO_PATH_KEYS = ("PerfFileName", "OL_Filename", "DLL_FileName", "DLL_InFile")
-"""DISCON.IN entries holding file paths (ROSCO 2.10: relative to the DISCON.IN)."""
-
-_UNUSED_PATH_VALUES = frozenset({"", "unused", "none"})
-
-
-def rosco_paths() -> tuple[Path, Path]:
-    """(ROSCO's packaged DISCON library, its NREL-5MW ``DISCON.IN``) of the
-    installed ``rosco`` distribution, located without importing it."""
-    spec = importlib.util.find_spec("rosco")
-    if spec is None or not spec.submodule_search_locations:
-        raise ControllerError("ROSCO is not installed (pip install --no-deps rosco==2.10.6); "
-                              "it provides the DISCON library and the NREL-5MW DISCON.IN")
-    pkg = Path(next(iter(spec.submodule_search_locations)))
-    libs = sorted(p for p in (pkg / "lib").glob("libdiscon*") if _is_shared_lib(p))
-    if not libs:
-        raise ControllerError(f"ROSCO is installed at {pkg} but has no DISCON library in {pkg / 'lib'}")
-    deck = pkg.parent / "Examples" / "Test_Cases" / "NREL-5MW" / "DISCON.IN"
-    if not deck.is_file():
-        raise ControllerError(f"ROSCO is installed at {pkg} but its NREL-5MW parameter file is missing: {deck}")
-    return libs[0], deck
-
-
-def prepare_rosco_param_file(src_discon_in: str | os.PathLike[str], run_dir: str | os.PathLike[str]) -> Path:
-    """Copy a ROSCO ``DISCON.IN`` into ``run_dir`` with every relative file path
-    (:data:`ROSCO_PATH_KEYS`, e.g. the Cp/Ct/Cq ``PerfFileName``) made absolute,
-    resolved against the source file's folder.  Returns the new file's path."""
-    src = Path(src_discon_in).expanduser().absolute()
-    if not src.is_file():
-        raise ControllerError(f"ROSCO parameter file not found: {src}")
-    run = Path(run_dir).expanduser().absolute()
-    run.mkdir(parents=True, exist_ok=True)
-    dst = run / src.name
-    if dst.resolve() == src.resolve():
-        raise ControllerError(f"run_dir {run} is the parameter file's own folder")
-    lines = src.read_text(encoding="utf-8", errors="replace").splitlines(keepends=True)
-    found: set[str] = set()
-    out: list[str] = []
-    for line in lines:
-        value_part, bang, comment = line.partition("!")
-        words = comment.split()
-        key = words[0] if bang and words else ""
-        if key not in ROSCO_PATH_KEYS:
-            out.append(line)
-            continue
-        found.add(key)
-        value = value_part.strip().strip('"').strip("'")
-        if value.lower() in _UNUSED_PATH_VALUES or Path(value).is_absolute():
-            out.append(line)
-            continue
-        target = (src.parent / value).resolve()
-        if key == "PerfFileName" and not target.is_file():
-            raise ControllerError(f"{src}: PerfFileName: file not found: {target}")
-        if '"' in str(target):
-            raise ControllerError(f"{src}: {key}: path contains a double quote: {target}")
-        eol = line[len(line.rstrip("\r\n")):]
-        out.append(f'"{target}"    !{comment.rstrip(chr(13) + chr(10))}{eol}')
-    if "PerfFileName" not in found:
-        raise ControllerError(f"{src}: no PerfFileName entry; is this a ROSCO DISCON.IN?")
-    dst.write_text("".join(out), encoding="utf-8")
-    return dst
-
-
-# --------------------------------------------------------------------------------------
-# stdout of foreign code
-
-def _flush_stdout_everywhere() -> None:
-    for stream in (sys.stdout, sys.__stdout__):
-        if stream is not None:
-            with contextlib.suppress(Exception):
-                stream.flush()
-    for flush in list(_FOREIGN_FLUSHERS):
-        with contextlib.suppress(Exception):
-            flush()
-    with contextlib.suppress(Exception):
-        ctypes.CDLL(None).fflush(None)
-
-
-@contextlib.contextmanager
-def redirect_fd_stdout(path: str | os.PathLike[str], keep_python_stdout: bool = True) -> Iterator[Path]:
-    """Send everything written to file descriptor 1 (C ``printf``, Fortran
-    ``WRITE(*,*)``) to ``path`` (appended) for the duration of the block; fd 1 is
-    restored on exit, also after an exception.  Python-level and foreign buffers
-    are flushed before and after.  With ``keep_python_stdout`` and ``sys.stdout``
-    writing to fd 1, Python's own prints (the simulator's progress display) keep
-    going to the original stdout."""
-    target = Path(path).expanduser().absolute()
-    target.parent.mkdir(parents=True, exist_ok=True)
-    _flush_stdout_everywhere()
-    saved = os.dup(1)
-    old_stdout = sys.stdout
-    replaced = False
-    try:
-        with open(target, "ab") as log:
-            os.dup2(log.fileno(), 1)
-            try:
-                try:
-                    python_on_fd1 = keep_python_stdout and old_stdout is not None and old_stdout.fileno() == 1
-                except (AttributeError, OSError, ValueError):
-                    python_on_fd1 = False
-                if python_on_fd1:
-                    sys.stdout = io.TextIOWrapper(io.FileIO(saved, "w", closefd=False),
-                                                  encoding=getattr(old_stdout, "encoding", None) or "utf-8",
-                                                  errors=getattr(old_stdout, "errors", None) or "strict",
-                                                  line_buffering=True)
-                    replaced = True
-                yield target
-            finally:
-                if replaced:
-                    with contextlib.suppress(Exception):
-                        sys.stdout.flush()
-                    sys.stdout = old_stdout
-                _flush_stdout_everywhere()
-                os.dup2(saved, 1)
-    finally:
-        os.close(saved)

@@ -7,7 +7,7 @@ sample makes the initial call (DISCON status 0), later ones the time-step call
 (status 1); :meth:`finish` makes the final call.
 
 * :class:`DisconBlock`: a DISCON library (e.g. ROSCO) called from the compiled plant
-  step (:func:`wtsim.control.discon.discon_sample` through its function address), so
+  step (:func:`wtsim.control.discon_ffi.discon_sample` through its function address), so
   that a controller sample costs the library's own time and no Python.  The first
   call, a controller failure or message and a rejected record go to the host
   (``request_state``, :meth:`DisconBlock.serve`).
@@ -20,7 +20,7 @@ import numpy as np
 from numba import carray, njit
 
 from wtsim.control.baseline import baseline_output
-from wtsim.control.discon import CALL_OK, N_ARGS, discon_sample
+from wtsim.control.discon_ffi import CALL_OK, N_ARGS, discon_sample
 from wtsim.control.interface import CMD, FEEDBACK, MEASUREMENTS, N_CMD
 from wtsim.errors import ControllerError
 from wtsim.numerics.ffi import address_of, i64_ptr
@@ -41,7 +41,7 @@ def _initial_commands(torque_n_m: float, pitch_rad: float, n_states: int) -> np.
 
 REQUEST_START = -1.0
 """``host_request`` value asking for the first call (any other non-zero value is a
-:data:`wtsim.control.discon.CALL_WARNED` .. ``CALL_CLOSED`` code of a time-step call)."""
+:data:`wtsim.control.discon_ffi.CALL_WARNED` .. ``CALL_CLOSED`` code of a time-step call)."""
 
 _I_STARTED = N_CMD
 _I_REQUEST = N_CMD + 1

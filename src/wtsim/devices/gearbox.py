@@ -44,7 +44,7 @@ Q_2phi = W_2 (theta_2y - theta_2u), W = rho c phi, exchange
 Q_12 = G_12 (theta_1 - theta_2) and leakage Q_xs = G_xs (theta_x - theta_s) on the
 inlet/outlet mean temperatures; conductances from the rated equilibrium with the
 leak fractions (3.30-3.35), the water outlet temperature from eq 3.32, the
-capacities from the volumes (3.36).  It is a :mod:`~wtsim.dynamics.thermal.networks`
+capacities from the volumes (3.36).  It is a :mod:`~wtsim.numerics.thermal_network`
 network with the two capacity rates as coefficients (exact ZOH).
 
 **Faults** (scenario files), each from a given time on (block parameters compared
@@ -72,8 +72,8 @@ from wtsim.devices.motor import MOTOR_NP, MotorConstants, derive_motor, drive_sp
 from wtsim.devices.params import (FluidSpec, GearboxLossSpec, GearboxOilSpec, HeatExchangerSpec,
                                   SupplySpec)
 from wtsim.devices.pump import PUMP_NP, PumpConstants, derive_pump, pump_flow, pump_load_torque
-from wtsim.dynamics.thermal.networks import (BuiltNetwork, ThermalNetwork, network_outputs,
-                                             network_state_size, network_update)
+from wtsim.numerics.thermal_network import (BuiltNetwork, ThermalNetwork, network_outputs, network_state_size,
+                                            network_update)
 from wtsim.sim.block import Block, Params, Signal
 
 # --------------------------------------------------------------------------- losses (3.13-3.19)

@@ -56,8 +56,7 @@ from wtsim.devices.hydraulics import CircuitConstants, circuit_pressure_step, de
 from wtsim.devices.motor import MOTOR_NP, MotorConstants, derive_motor, drive_speed_step, motor_operating_point
 from wtsim.devices.params import FluidSpec, GeneratorCoolingSpec, GeneratorLossSpec, RadiatorSpec, SupplySpec
 from wtsim.devices.pump import PUMP_NP, PumpConstants, derive_pump, pump_load_torque
-from wtsim.dynamics.thermal.networks import (BuiltNetwork, ThermalNetwork, network_block_update,
-                                             network_state_size)
+from wtsim.numerics.thermal_network import BuiltNetwork, ThermalNetwork, network_block_update, network_state_size
 from wtsim.sim.block import Block, Params, Signal
 
 # --------------------------------------------------------------------------- losses

@@ -13,9 +13,10 @@ Temperatures are in kelvin (``_k``); pressures in Pa, flows in m^3/s, speeds in
 rad/s.  the ``devices:``, ``thermal:`` and ``sensors:`` sections of ``turbines/nrel5mw/process.yaml``
 hold the values for the NREL 5-MW.
 
-:class:`DevicesFile` validates the three sections together, including the rated
-chain of the cooling circuits (gearbox oil -> heat exchanger -> generator water ->
-roof radiator), which must agree between the device and thermal sections.
+The module holds the schemas only and imports no device: the check of the three
+sections together (the rated chain of the cooling circuits, which needs the heat
+exchanger's derivation) is :class:`wtsim.model.process.DevicesFile`, with the
+process-file schema.
 """
 from __future__ import annotations
 
@@ -525,51 +526,3 @@ class SensorChannelSpec(Params):
 class SensorsSection(Params):
     seed: int = Field(0, ge=0, le=2**62, description="noise seed of the counter-based generator [-]")
     channels: tuple[SensorChannelSpec, ...] = Field((), description="measured signals, one entry per signal")
-
-
-class DevicesFile(Params):
-    """The ``devices:``, ``thermal:`` and ``sensors:`` sections, validated together."""
-
-    devices: DevicesSection
-    thermal: ThermalSection
-    sensors: SensorsSection = SensorsSection()
-
-    @model_validator(mode="after")
-    def _rated_chain(self):
-        bad = rated_chain_mismatches(self)
-        if bad:
-            raise ValueError("rated cooling chain inconsistent: " + "; ".join(bad))
-        return self
-
-
-def rated_chain_mismatches(f: DevicesFile, tol_k: float = 0.05) -> list[str]:
-    """The rated temperatures the device and thermal sections must share.
-
-    Gearbox sump = HEX oil inlet; HEX oil outlet = gearbox oil inlet; HEX water
-    outlet (derived, eq 3.32) = generator water inlet; generator water outlet =
-    radiator inlet; radiator outlet = HEX water inlet; nacelle = HEX surrounding.
-    Returns one message per mismatch larger than ``tol_k``.
-    """
-    from wtsim.devices.gearbox import derive_heat_exchanger  # local: no import cycle
-
-    d, t = f.devices, f.thermal
-    hx = d.gearbox_oil.heat_exchanger
-    hxd = derive_heat_exchanger(hx, d.gearbox_oil.oil, d.gearbox_oil.pump.rated_flow_m3_s,
-                                d.generator_cooling.water, d.generator_cooling.pump.rated_flow_m3_s)
-    pairs = [
-        ("thermal.gearbox.rated_oil_temp_k", t.gearbox.rated_oil_temp_k,
-         "devices.gearbox_oil.heat_exchanger.rated_oil_in_temp_k", hx.rated_oil_in_temp_k),
-        ("thermal.gearbox.rated_oil_in_temp_k", t.gearbox.rated_oil_in_temp_k,
-         "devices.gearbox_oil.heat_exchanger.rated_oil_out_temp_k", hx.rated_oil_out_temp_k),
-        ("thermal.generator.rated_water_in_temp_k", t.generator.rated_water_in_temp_k,
-         "HEX water outlet derived by eq 3.32", hxd.rated_water_out_temp_k),
-        ("thermal.generator.rated_water_out_temp_k", t.generator.rated_water_out_temp_k,
-         "devices.generator_cooling.radiator.rated_in_temp_k", d.generator_cooling.radiator.rated_in_temp_k),
-        ("devices.generator_cooling.radiator.rated_out_temp_k", d.generator_cooling.radiator.rated_out_temp_k,
-         "devices.gearbox_oil.heat_exchanger.rated_water_in_temp_k", hx.rated_water_in_temp_k),
-        ("thermal.gearbox.rated_surrounding_temp_k", t.gearbox.rated_surrounding_temp_k,
-         "devices.gearbox_oil.heat_exchanger.rated_surrounding_temp_k", hx.rated_surrounding_temp_k),
-        ("thermal.generator.rated_surrounding_temp_k", t.generator.rated_surrounding_temp_k,
-         "thermal.gearbox.rated_surrounding_temp_k", t.gearbox.rated_surrounding_temp_k),
-    ]
-    return [f"{a} = {va:.3f} K but {b} = {vb:.3f} K" for a, va, b, vb in pairs if abs(va - vb) > tol_k]

@@ -169,10 +169,13 @@ def _geometry_fields(turbine):
                    hub_dz_m=g.hub_dz_m, precone_rad=g.precone_rad, tilt_up_rad=g.tilt_up_rad)
 
 
-def _nominal_speed(turbine, mean_m_s, rpm):
+def _nominal_speed(mean_m_s, rpm, rotor_speed):
+    """The helices' nominal rotor speed [rad/s]: ``rpm``, else ``rotor_speed(mean_m_s)``."""
     if rpm is None:
-        from wtsim.model.operating_point import steady_operating_point
-        om = steady_operating_point(turbine, mean_m_s).rotor_speed_rad_s
+        if rotor_speed is None:
+            raise ConfigError(None, "rpm", "rotational sampling needs a nominal rotor speed: give rpm, or "
+                              "rotor_speed (the steady operating schedule, mean wind -> rad/s)")
+        om = rotor_speed(mean_m_s)
     else:
         om = float(rpm) * math.pi / 30.0
     if not om > 0.05:
@@ -232,7 +235,7 @@ class BladeEffectiveWind(Block):
     @classmethod
     def from_spec(cls, turbine, mean_m_s: float, turb_class="B", seed: int | None = 1,
                   tmax: float = 600.0, dt: float = 0.02, shear_exp: float = 0.2,
-                  yaw_error_rad: float = 0.0, *, rpm: float | None = None,
+                  yaw_error_rad: float = 0.0, *, rpm: float | None = None, rotor_speed=None,
                   scales: str = "iec_ed3", turbulence_model: str = "NTM", edition: int = 3,
                   turbine_class: str = "I", sigma_m_s: float | None = None,
                   radial_exponent: float = 1.0, n_elements: int = 10, n_modes: int = 30,
@@ -244,8 +247,10 @@ class BladeEffectiveWind(Block):
         ``turb_class``: IEC category (A+/A/B/C), a turbulence intensity, or None /
         "none" for no turbulence; sigma by ``turbulence_model`` (NTM/ETM/EWM) and
         ``edition`` unless ``sigma_m_s`` is given.  ``scales``: "report",
-        "iec_ed2" or "iec_ed3".  ``rpm``: nominal rotor speed of the helices
-        (default: the steady operating point at ``mean_m_s``).  ``m``: helix
+        "iec_ed2" or "iec_ed3".  ``rpm``: nominal rotor speed of the helices; without it
+        ``rotor_speed(mean_m_s)`` [rad/s], ``rotor_speed`` a callable mean wind [m/s] -> rotor
+        speed (the caller's steady operating schedule; one of the two is needed for
+        turbulence).  ``m``: helix
         multiple (default eq. 5.72 with ``f_max_hz``).  ``tmax``/``dt``: length and
         step of the realisation (its period).  ``event``: a
         :class:`~wtsim.external.turbulence.iec_events.WindEvent` replacing the
@@ -256,7 +261,7 @@ class BladeEffectiveWind(Block):
         kw = {}
         no_turb = turb_class is None or str(turb_class).lower() in ("none", "off", "0")
         if not no_turb:
-            om = _nominal_speed(turbine, mean_m_s, rpm)
+            om = _nominal_speed(mean_m_s, rpm, rotor_speed)
             sig = float(sigma_m_s) if sigma_m_s is not None else iec_sigma1(
                 mean_m_s, turb_class, turbulence_model, edition, turbine_class)
             sc = turbulence_scales(scales, g.hub_height_m)
@@ -279,19 +284,20 @@ class BladeEffectiveWind(Block):
         return blk
 
     @classmethod
-    def from_bts(cls, turbine, path, *, rpm: float | None = None, m: int | None = None,
+    def from_bts(cls, turbine, path, *, rpm: float | None = None, rotor_speed=None, m: int | None = None,
                  radial_exponent: float = 1.0, n_elements: int = 10, yaw_error_rad: float = 0.0,
                  shear_exp: float = 0.0, tower_shadow: bool = True, f_max_hz: float = 0.2,
                  induction_factor: float = 0.0, name: str = "wind",
                  rate: int = 1) -> "BladeEffectiveWind":
         """Blade-effective wind from a TurbSim ``.bts`` full field: m B helices
         sampled at the nominal rotor speed (the field's shear is in them, so
-        ``shear_exp`` defaults to 0), mean = the file's hub speed."""
+        ``shear_exp`` defaults to 0), mean = the file's hub speed; ``rpm`` / ``rotor_speed``: as
+        :meth:`from_spec`."""
         from wtsim.external.turbulence.bts import bts_helices, read_bts
         g, geo = _geometry_fields(turbine)
         field = read_bts(path)
         u0 = field.hub_speed_m_s if field.hub_speed_m_s > 0 else field.mean_hub_speed()
-        om = _nominal_speed(turbine, u0, rpm)
+        om = _nominal_speed(u0, rpm, rotor_speed)
         mm = int(m) if m is not None else helix_multiple(om * 30 / math.pi, f_max_hz, 3)
         hs, u0, nout = bts_helices(field, om, g.hub_radius_m, g.rotor_radius_m, 3, mm, n_elements,
                                    radial_exponent, g.hub_height_m, u0)
@@ -352,13 +358,11 @@ def _bench_loop(n, dt, omega, p):
     return acc
 
 
-def bench_synthesis(tmax: float = 600.0, dt: float = 0.02, mean_m_s: float = 16.0,
-                    rpm: float = 12.1, m: int = 2, turbine: str = "nrel5mw") -> dict:
-    """Time the design spectra and the Shinozuka synthesis of m B helices
-    (10 min at 50 Hz for 6 helices by default; target < 2 s)."""
-    from wtsim.model.turbine import load_turbine
-    tb = load_turbine(turbine)
-    g = rotor_geometry(tb)
+def bench_synthesis(turbine, tmax: float = 600.0, dt: float = 0.02, mean_m_s: float = 16.0,
+                    rpm: float = 12.1, m: int = 2) -> dict:
+    """Time the design spectra and the Shinozuka synthesis of m B helices for ``turbine``'s
+    rotor (10 min at 50 Hz for 6 helices by default; target < 2 s)."""
+    g = rotor_geometry(turbine)
     t0 = _time.perf_counter()
     model = BladeEffectiveSpectra(iec_sigma1(mean_m_s, "B"), mean_m_s, rpm * math.pi / 30,
                                   g.hub_radius_m, g.rotor_radius_m,
@@ -370,12 +374,10 @@ def bench_synthesis(tmax: float = 600.0, dt: float = 0.02, mean_m_s: float = 16.
             "synthesis_s": round(t2 - t1, 4), "total_s": round(t2 - t0, 4), "target_s": 2.0}
 
 
-def bench_sampling(n_steps: int = 200_000, turbine: str = "nrel5mw") -> dict:
-    """Time the block's on-line output (turbulence by helix interpolation for 3
+def bench_sampling(turbine, n_steps: int = 200_000) -> dict:
+    """Time the block's on-line output for ``turbine`` (turbulence by helix interpolation for 3
     blades at 20 deg yaw, shear, tower shadow, tangential) per step (target <= 5 us)."""
-    from wtsim.model.turbine import load_turbine
-    tb = load_turbine(turbine)
-    blk = BladeEffectiveWind.from_spec(tb, 16.0, "B", 1, 120.0, 0.02, 0.2, math.radians(20.0),
+    blk = BladeEffectiveWind.from_spec(turbine, 16.0, "B", 1, 120.0, 0.02, 0.2, math.radians(20.0),
                                        rpm=12.1)
     p = blk.pack_params()
     om = 12.1 * math.pi / 30 * 1.03       # off-nominal speed: the helix scheme interpolates

@@ -50,15 +50,20 @@ def write_wind_report(turbine, mean: float = 16.0, turb_class="B", rpm: float | 
                       dt: float = 0.02, scales: str = "iec_ed3", radial_exponent: float = 1.0,
                       n_elements: int = 10, n_modes: int = 30, nperseg: int | None = None,
                       include_periodic: bool = False, shear_exp: float = 0.2,
-                      basename: str = "wind", f_plot_max_hz: float | None = None) -> dict:
+                      basename: str = "wind", f_plot_max_hz: float | None = None,
+                      rotor_speed=None) -> dict:
     """Write ``<basename>.csv`` and ``<basename>_spectra.png`` into ``out_dir``;
-    return their paths and the realised/design statistics."""
+    return their paths and the realised/design statistics.
+
+    The constant rotor speed: ``rpm``, else ``rotor_speed(mean)`` [rad/s] (``rotor_speed`` a
+    callable mean wind [m/s] -> rotor speed, the caller's steady operating schedule)."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     g = rotor_geometry(turbine)
     if rpm is None:
-        from wtsim.model.operating_point import steady_operating_point
-        om = steady_operating_point(turbine, mean).rotor_speed_rad_s
+        if rotor_speed is None:
+            raise ValueError("give the rotor speed: rpm, or rotor_speed (mean wind -> rad/s)")
+        om = rotor_speed(mean)
     else:
         om = float(rpm) * math.pi / 30.0
     if not om > 0:

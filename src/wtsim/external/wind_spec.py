@@ -62,8 +62,12 @@ def parse_turbulent(spec: str) -> dict:
 
 
 def make_wind_block(turbine, spec: str, tmax: float, seed: int = 0, shear_exp: float | None = None,
-                    yaw_error_deg: float = 0.0):
-    """(block, initial hub wind speed [m/s]) for a ``--wind`` spec."""
+                    yaw_error_deg: float = 0.0, *, rotor_speed=None):
+    """(block, initial hub wind speed [m/s]) for a ``--wind`` spec.
+
+    ``rotor_speed``: mean wind [m/s] -> nominal rotor speed [rad/s] of the rotationally
+    sampled turbulence (``turbulent:``, ``.bts``; the model's steady operating schedule,
+    :func:`wtsim.model.operating_point.nominal_rotor_speed`)."""
     from wtsim.external.blade_wind import BladeEffectiveWind
 
     s = str(spec).strip()
@@ -77,13 +81,14 @@ def make_wind_block(turbine, spec: str, tmax: float, seed: int = 0, shear_exp: f
             blk = BladeEffectiveWind.from_spec(
                 turbine, o["mean"], o["class"], seed=o["seed"] + 1000 * seed, tmax=horizon, dt=dt,
                 shear_exp=0.2 if shear_exp is None else shear_exp, yaw_error_rad=yaw,
-                scales=o["scales"], turbulence_model=o["model"].upper())
+                scales=o["scales"], turbulence_model=o["model"].upper(), rotor_speed=rotor_speed)
             return blk, o["mean"]
         if low.endswith(".bts"):
             if not Path(s).is_file():
                 raise ConfigError(s, "--wind", "TurbSim file not found")
             blk = BladeEffectiveWind.from_bts(turbine, s, yaw_error_rad=yaw,
-                                              shear_exp=0.0 if shear_exp is None else shear_exp)
+                                              shear_exp=0.0 if shear_exp is None else shear_exp,
+                                              rotor_speed=rotor_speed)
             return blk, float(blk.params.info.get("mean_m_s", 0.0)) or _hub0(blk)
         if low.split(":", 1)[0].rstrip("+-").split("-")[0] in EVENTS and ":" in low:
             from wtsim.external.turbulence.iec_events import event_from_spec

@@ -15,6 +15,7 @@ aerodynamic torque, the generator accelerates neither).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 from scipy.optimize import brentq
@@ -63,3 +64,12 @@ def steady_operating_point(turbine, wind_m_s: float) -> OperatingPoint:
         th = brentq(f, fine, th_hi, xtol=1e-8) if f(th_hi) < 0 else th_hi
         return OperatingPoint(U, om, float(th), target, target / N, "3")
     return OperatingPoint(U, om, float(fine), float(q), float(q) / N, region)
+
+
+def nominal_rotor_speed(turbine) -> Callable[[float], float]:
+    """Mean wind [m/s] -> rotor speed [rad/s] of ``turbine``'s steady operating point: the
+    nominal speed of the rotationally sampled turbulence, which the blocks take as a callable
+    (:meth:`wtsim.external.blade_wind.BladeEffectiveWind.from_spec`, ``rotor_speed``)."""
+    def speed(wind_m_s: float) -> float:
+        return steady_operating_point(turbine, wind_m_s).rotor_speed_rad_s
+    return speed

@@ -4,7 +4,7 @@
 exponential by scaling and squaring with the (6,6) Pade approximant, Moler & Van
 Loan 2003) for the on-line zero-order-hold discretisations of the electrical
 network (:mod:`wtsim.dynamics.electric.dfig`, at every base step) and of the
-thermal networks (:mod:`wtsim.dynamics.thermal.networks`, when their
+thermal networks (:mod:`wtsim.numerics.thermal_network`, when their
 coefficients change).  Off line (block construction) scipy.linalg is used instead.
 
 References: C. Moler, C. Van Loan, Nineteen dubious ways to compute the exponential

@@ -1,9 +1,13 @@
-"""Blade-element momentum (BEM) kernels with dynamic inflow: the aerodynamic conversion system.
+"""Blade-element momentum (BEM) rotor kernels with dynamic inflow: the aerodynamic conversion system.
 
-Report section 4.2 (eqs. 4.28-4.35), the equilibrium BEM of section 4.1 (eq. 4.15)
-and the oblique-inflow terms of section 5.1.3 (eqs. 5.70, 5.74-5.76).  Pure
-numba-compiled functions on flat float64 arrays; :mod:`wtsim.dynamics.aero.bem_block`
-is the thin block adapter, :mod:`wtsim.dynamics.aero.cp_table` the steady surface.
+Report section 4.2 (eqs. 4.28-4.35) and the oblique-inflow terms of section 5.1.3
+(eqs. 5.70, 5.74-5.76): the rotor loop over blades and elements, the annulus induction
+ODE and the block's output and update kernels.  Pure numba-compiled functions on flat
+float64 arrays (layout: :mod:`wtsim.dynamics.aero.bem_layout`).  The equilibrium BEM of an
+element (section 4.1, eq. 4.15) is :mod:`wtsim.dynamics.aero.bem_induction`, the unsteady
+airfoil states :mod:`wtsim.dynamics.aero.bem_unsteady`, the steady rotor of the C_P tables
+:mod:`wtsim.dynamics.aero.bem_steady`; :mod:`wtsim.dynamics.aero.bem_block` is the thin
+block adapter, :mod:`wtsim.dynamics.aero.cp_table` the steady surface.
 
 Frames and signs
 ----------------
@@ -64,36 +68,12 @@ phi = atan2(U_n, U_l) and the angle of attack alpha = phi - (twist + pitch):
     m   = -1/2 rho c^2 W^2 C_M                pitching moment per unit span, nose-down positive
                                               (the polars' C_M is nose-up positive, AeroDyn convention)
 
-Equilibrium BEM (eq. 4.15, in the literature form of Ning 2014 / CCBlade /
-AeroDyn): per element the single residual in the inflow angle phi,
-
-    R(phi) = sin(phi)/(1 - a) - cos(phi)/lambda_r (1 - kp)      (momentum / empirical region)
-    R(phi) = sin(phi)(1 - k)  - cos(phi)/lambda_r (1 - kp)      (propeller brake, phi < 0)
-    k  = sigma' c_n / (4 F sin^2 phi),   kp = sigma' c_t / (4 F sin phi cos phi)
-    a  = k/(1 + k) for k <= 2/3; Buhl (2005) for 0.4 < a < 1;  a = k/(k - 1) in the brake region
-    a' = kp/(1 - kp),  sigma' = B c/(2 pi s),  lambda_r = V_y/V_x
-
-with drag included in c_n = C_L cos phi + C_D sin phi and c_t = C_L sin phi -
-C_D cos phi (AeroDyn ``AIDrag``/``TIDrag`` True) and Prandtl's tip and hub loss
-F = F_tip F_hub (eq. 4.31):
-
-    F_tip = 2/pi acos(exp(-B (R_tip - s) / (2 s |sin phi|)))
-    F_hub = 2/pi acos(exp(-B (s - R_hub) / (2 R_hub |sin phi|)))   (AeroDyn/CCBlade; hub_loss = 1)
-    F_hub = 2/pi acos(exp(-B (s - R_hub) / (2 s |sin phi|)))       (report eq. 4.31 as printed; hub_loss = 2)
-
-On the tip radius (or the hub radius) F = 0 and the equations have no solution; an element
-there (the deck's AeroDyn nodes have one at each end) takes AeroDyn's fixed inductions
-a = 1, a' = 0 (:func:`fixed_induction`; ``fixed_inductions`` of the block), or, for
-CCBlade's C_P tables, is left out.
-
-It is solved by bracketing (Ning's three brackets (0, pi/2], [-pi/4, 0),
-[pi/2, pi), then a scan) and Brent's method: it never fails and never returns a
-NaN.  Each element reports a state flag:
-
-    0 normal windmill state 0 <= a <= 0.4      3 reversed tangential flow (phi > pi/2)
-    1 high induction, Buhl, 0.4 < a < 1         4 negative induction a < 0 (propeller state)
-    2 propeller brake (phi < 0, a > 1)          5 no valid BEM solution / no flow: loads
-                                                  from the undisturbed inflow (a = a' = 0)
+Induction: without dynamic inflow each element takes the equilibrium BEM (eq. 4.15,
+Ning 2014, with Buhl's correction and Prandtl's tip and hub loss, eq. 4.31) of
+:func:`wtsim.dynamics.aero.bem_induction.steady_element`, and its state flag (0 normal,
+1 high induction, 2 propeller brake, 3 reversed tangential flow, 4 negative induction,
+5 no valid solution); an element on the tip or hub radius takes AeroDyn's fixed
+inductions a = 1, a' = 0 (:func:`wtsim.dynamics.aero.bem_induction.fixed_induction`).
 
 Dynamic inflow (eq. 4.28, ECN differential-equation model, Snel & Schepers 1995):
 per annulus k one state, the annulus-average axial induction speed u_i,k:
@@ -170,42 +150,9 @@ The report does not list the PHATAS f_skew coefficients of 5.76b: c1, psi1, c2,
 psi2 are parameters (defaults c1 = 15 pi/48, the Glauert amplitude at 2/3 R,
 psi1 = c2 = psi2 = 0).
 
-Unsteady airfoil aerodynamics (``P_UA``; the report's eq. 4.35 takes static polars, the
-deck's AeroDyn runs UA_Mod = 3): a reduced Beddoes-Leishman model with the output
-equations of AeroDyn's UA_Mod 3 (Minnema/Pierce, FLookup = True), per blade element five
-first-order lags, each advanced exactly over the step with the angle of attack alpha and
-the relative speed W held (T_u = c/(2W), beta = sqrt(1 - M^2), M = W / speed of sound):
-
-    z_1, z_2 -> A_1 (alpha - alpha0), A_2 (alpha - alpha0)   time constants T_u/(b_1 beta^2), T_u/(b_2 beta^2)
-    alpha_e = z_1 + z_2 + (1 - A_1 - A_2)(alpha - alpha0)     (the Kelvin chain: Wagner's function)
-    C_n' -> C_nalpha/beta alpha_e                            time constant T_p T_u (leading-edge pressure lag)
-    f'', f''_c -> f(alpha_f), f_c(alpha_f), alpha_f = C_n' beta/C_nalpha + alpha0   time constant T_f0 T_u
-
-with the separation points looked up from the static polar (AeroDyn Get_f_from_Lookup,
-Get_f_c_from_Lookup):
-
-    f   = min(1, (2 sqrt(C_n,st / (C_nalpha/beta (alpha - alpha0))) - 1)^2),  C_n,st = C_l cos a + (C_d - C_d0) sin a
-    f_c = min(1.44, (C_c,st / (eta_e C_nalpha/beta (alpha - alpha0) tan alpha) + 0.2)^2),  C_c,st = C_l sin a - (C_d - C_d0) cos a
-
-and the outputs (UA_CalcOutput)
-
-    C_n = C_nalpha/beta alpha_e f'' + C_n,fs(alpha_e + alpha0) (1 - f''),   C_n,fs = (C_n,st - C_nalpha/beta (a - a0) f)/(1 - f)
-    C_c = eta_e C_nalpha/beta alpha_e tan(alpha_e + alpha0) (sqrt(f''_c) - 0.2)
-    C_l = C_n cos alpha + C_c sin alpha,   C_d = C_n sin alpha - C_c cos alpha + C_d0
-
-In a steady state this returns the static polar wherever the separation points are not
-clipped; where the static normal force exceeds the potential one C_nalpha/beta (alpha -
-alpha0) (f clipped to 1: the NREL 5-MW's DU21/DU25/DU35 files give C_nalpha 5-15 % below
-the polars' own slope) the normal force is the potential one, 5-15 % below the table at
-3-8 deg: the NREL 5-MW rotor's C_P at TSR 7.4 falls from 0.486 to 0.461 (OpenFAST:
-0.449).  Reduced with respect to AeroDyn: no impulsive (non-circulatory) loads, no
-leading-edge vortex shedding (C_n,v), the pitching moment stays the static one, no
-filtering of alpha.  As in AeroDyn the induction is solved on the static polar and the
-unsteady coefficients act on the element loads only (``BEMT_CalcOutput``); the model is
-blended to the static polar between |alpha| = UACutout - 5 deg and UACutout (45 deg) and
-off below a relative speed of 1 m/s; elements whose two neighbouring airfoils have no UA
-data or no lift slope (the cylinders) stay quasi-steady.  The coefficients of an element
-are blended between its neighbouring stations' airfoils with the polars' weights.
+Unsteady airfoil aerodynamics (``P_UA``, AeroDyn UA_Mod 3, reduced Beddoes-Leishman):
+:mod:`wtsim.dynamics.aero.bem_unsteady`.  As in AeroDyn the induction is solved on the
+static polar and the unsteady coefficients act on the element loads only.
 
 Rotor totals: thrust T = sum f_n cos(beta) ds along the shaft, torque
 Q = sum f_l r ds, power P = Q Omega; blade root moments about the root
@@ -215,16 +162,14 @@ the trailing edge): RootMyc = sum f_n (s - R_hub) ds (out of plane, positive
 downwind bending), RootMxc = sum f_l (s - R_hub) ds (in plane, positive for a
 driving lead force).
 
-References: Ning, A simple solution method for the BEM equations with guaranteed
-convergence, Wind Energy 17 (2014); Leishman & Beddoes, A semi-empirical model for
-dynamic stall, J. Am. Helicopter Soc. 34 (1989); OpenFAST AeroDyn ``UnsteadyAero.f90``
-and Damiani & Hayman, The Unsteady Aerodynamics Module for FAST 8, NREL/TP-5000-66347 (2019); NREL CCBlade (``ccblade.py``, ``bem.f90``);
-OpenFAST AeroDyn 15 (``BEMTUncoupled.f90``: Buhl correction, tip/hub loss,
+References: OpenFAST AeroDyn 15 (``BEMTUncoupled.f90``: Buhl correction, tip/hub loss,
 skewed-wake correction); Buhl, A new empirical relationship between thrust
 coefficient and induction factor for the turbulent windmill state, NREL/TP-500-36834
 (2005); Snel & Schepers, Joint investigation of dynamic inflow effects and
 implementation of an engineering method, ECN-C--94-107 (1995); welib
-(``welib/dyninflow/DynamicInflow.py``, Oye's model, for comparison of time scales).
+(``welib/dyninflow/DynamicInflow.py``, Oye's model, for comparison of time scales);
+Ning, A simple solution method for the BEM equations with guaranteed convergence, Wind
+Energy 17 (2014); NREL CCBlade (``ccblade.py``).
 """
 from __future__ import annotations
 
@@ -233,551 +178,22 @@ import math
 import numpy as np
 from numba import njit
 
-from wtsim.dynamics.aero.airfoils import aoa_locate, polar_lookup
+from wtsim.dynamics.aero.bem_induction import F_MIN, fixed_induction, prandtl_factor_d, steady_element
+from wtsim.dynamics.aero.bem_layout import (A_CHORD, A_DS, A_FA, A_R, A_S, A_SIGMA, A_SPAN, A_TWIST,
+                                            HEADER, N_ARRAYS, N_ELEM_OUT, N_UA_STATES, OBL_GLAUERT,
+                                            P_AIDRAG, P_C1, P_C2, P_DYN, P_ELASTIC, P_FIXIND, P_HUBLOSS,
+                                            P_K23, P_N, P_NACYAW, P_NGRID, P_NITER, P_OBL, P_PRECONE,
+                                            P_PSI1, P_PSI2, P_RHO, P_RHUB, P_RSWEPT, P_RTIP, P_SKEWMAX,
+                                            P_SKEWMOM, P_SPEC, P_TANIND, P_TIDRAG, P_TILT, P_TIPLOSS,
+                                            P_UA, P_W23, P_WINDMODE, U_ON, WORK_ROWS, Y_ABNORMAL, Y_CP,
+                                            Y_CT, Y_POWER, Y_SCALARS, Y_THRUST, Y_TORQUE, Y_TSR,
+                                            _lookup_flat)
+from wtsim.dynamics.aero.bem_unsteady import _ua_output, _ua_weight, ua_advance
 
-# ------------------------------------------------------------------ p layout
-P_N, P_B, P_RHO, P_RTIP, P_RHUB, P_PRECONE, P_TILT, P_DYN, P_OBL = 0, 1, 2, 3, 4, 5, 6, 7, 8
-P_C1, P_PSI1, P_C2, P_PSI2 = 9, 10, 11, 12
-P_TIPLOSS, P_HUBLOSS, P_AIDRAG, P_TIDRAG, P_TANIND = 13, 14, 15, 16, 17
-P_WINDMODE, P_NITER, P_RSWEPT, P_K23, P_W23, P_NGRID, P_SKEWMAX = 18, 19, 20, 21, 22, 23, 24
-P_SPEC = 25          # 7 values: the angle-of-attack grid
-P_SKEWMOM = 32       # 1: in-plane wind in the transport speed (report eq. 4.29), 0: axial only
-P_ELASTIC = 33       # 1: element structural speeds and setting angles are inputs (BEMAeroElastic)
-P_NACYAW = 34        # 1: the nacelle yaw angle is the last input (rotor yaw error = wind direction - yaw)
-P_UA = 35            # 1: unsteady airfoil aerodynamics (Beddoes-Leishman, reduced; see the module notes)
-P_SOUND = 36         # speed of sound [m/s] (Mach number of the unsteady airfoil model)
-P_UACUT = 37         # |alpha| [rad] above which the airfoil is quasi-steady (AeroDyn UACutout)
-P_UAUMIN = 38        # relative speed [m/s] below which the airfoil is quasi-steady
-P_FIXIND = 39        # 1: AeroDyn's fixed inductions on the tip / hub radius (fixed_induction), 0: CCBlade's solve
-HEADER = 40
-# arrays after the header, each of length N: s, r, ds, chord, twist, fa, sigma, span
-A_S, A_R, A_DS, A_CHORD, A_TWIST, A_FA, A_SIGMA, A_SPAN = range(8)
-N_ARRAYS = 8
-
-# output layout (bem_block): 7 scalars, then 8 element arrays of 3N, then 2 x 3 root moments
-Y_TORQUE, Y_THRUST, Y_POWER, Y_TSR, Y_CP, Y_CT, Y_ABNORMAL = range(7)
-Y_SCALARS = 7
-N_ELEM_OUT = 8       # fn, fl, m, aoa, a, cl, cd, flag
-
-# unsteady airfoil: coefficient rows after the polars (each N), airfoils.UA_ROWS order + enabled
-U_A0, U_CNA, U_CD0, U_ETA, U_TF0, U_TP, U_A1, U_A2, U_B1, U_B2, U_ON = range(11)
-N_UA_ROWS = 11
-# ... and its states after the N induction states, each 3N (blade-major): two Kelvin-chain
-# lags of the angle of attack, the lagged normal coefficient C_n', the separation points f'', f''_c
-S_Z1, S_Z2, S_CNP, S_FF, S_FC = range(5)
-N_UA_STATES = 5
-UA_BLEND = np.radians(5.0)     # blend to quasi-steady over [UACutout - 5 deg, UACutout]
-FC_LIMIT = 1.44                # (1 + 0.2)^2, AeroDyn Get_f_c_from_Lookup
-WORK_ROWS = 15                 # work array: 9 N annulus sums + alpha and W per blade element (6 N)
-
-OBL_NONE, OBL_GLAUERT, OBL_SCHEPERS = 0, 1, 2
 GLAUERT_K = 15.0 * np.pi / 32.0
-
-EPS_PHI = 1e-6
-F_MIN = 1e-4
-R_ON = 1e-5          # relative distance within which an element is on the tip / hub radius
-
-
-# ------------------------------------------------------------- small pieces
-@njit(cache=True, inline="always")
-def prandtl_factor(s, sin_phi, R_tip, R_hub, B, tip_loss, hub_mode):
-    """Prandtl tip and hub loss factor F = F_tip F_hub (eq. 4.31), >= F_MIN."""
-    sp = abs(sin_phi)
-    if sp < 1e-12:
-        sp = 1e-12
-    F = 1.0
-    if tip_loss:
-        if s >= R_tip:
-            F = 0.0
-        else:
-            f = 0.5 * B * (R_tip - s) / (s * sp)
-            if f < 40.0:
-                F *= 2.0 / np.pi * math.acos(math.exp(-f))
-    if hub_mode > 0:
-        if s <= R_hub:
-            F = 0.0
-        else:
-            den = R_hub if hub_mode == 1 else s
-            f = 0.5 * B * (s - R_hub) / (den * sp)
-            if f < 40.0:
-                F *= 2.0 / np.pi * math.acos(math.exp(-f))
-    return max(F, F_MIN)
-
-
-@njit(cache=True, inline="always")
-def prandtl_factor_d(s, sin_phi, R_tip, R_hub, B, tip_loss, hub_mode):
-    """(F, dF/d|sin phi|) of :func:`prandtl_factor` (F >= F_MIN; derivative 0 where clipped)."""
-    sp = abs(sin_phi)
-    if sp < 1e-12:
-        sp = 1e-12
-    Ft = 1.0
-    dFt = 0.0
-    Fh = 1.0
-    dFh = 0.0
-    if tip_loss:
-        if s >= R_tip:
-            Ft = 0.0
-        else:
-            f = 0.5 * B * (R_tip - s) / (s * sp)
-            if f < 40.0:
-                e = math.exp(-f)
-                Ft = 2.0 / np.pi * math.acos(e)
-                dFt = -2.0 / np.pi * e / math.sqrt(1.0 - e * e) * f / sp
-    if hub_mode > 0:
-        if s <= R_hub:
-            Fh = 0.0
-        else:
-            den = R_hub if hub_mode == 1 else s
-            f = 0.5 * B * (s - R_hub) / (den * sp)
-            if f < 40.0:
-                e = math.exp(-f)
-                Fh = 2.0 / np.pi * math.acos(e)
-                dFh = -2.0 / np.pi * e / math.sqrt(1.0 - e * e) * f / sp
-    F = Ft * Fh
-    if F < F_MIN:
-        return F_MIN, 0.0
-    return F, dFt * Fh + Ft * dFh
-
-
-@njit(cache=True, inline="always")
-def fixed_induction(s, R_tip, R_hub, tip_loss, hub_mode, fixed_ind):
-    """True, with ``fixed_ind``, for an element on the tip radius (with tip loss) or on the
-    hub radius (with hub loss).  There the Prandtl factor F vanishes and the momentum
-    balance has no solution (Buhl's C_T at F = 0 is not zero, the plain one is): AeroDyn
-    gives such an element the fixed inductions a = 1, a' = 0 (OpenFAST ``BEMT.f90``,
-    ``FixedInductions``), no axial flow, phi = 0, alpha = -theta, and its loads follow from
-    the polar there.  CCBlade (``fixed_ind`` False, ROSCO's C_P tables) solves the element
-    like any other, with F clipped to F_MIN.  Only a layout with a node on the tip or the
-    hub radius (the AeroDyn-node layout) has such an element; "on" within R_ON R_tip (the
-    NREL 5-MW deck puts its last node at 61.4999 m, 0.1 mm inside the tip, for BeamDyn).
-
-    On the NREL 5-MW's tip node at 20 m/s (pitch 17 deg, alpha -17 deg) that is a normal
-    force of -5.9 kN/m instead of ~0, and OpenFAST's tip deflection (OoPDefl1) is 0.2 m
-    smaller for it at every wind speed."""
-    if not fixed_ind:
-        return False
-    tol = R_ON * R_tip
-    return (tip_loss and s >= R_tip - tol) or (hub_mode > 0 and s <= R_hub + tol)
-
-
-@njit(cache=True, inline="always")
-def buhl_induction(k, F):
-    """Axial induction from k in Buhl's empirical (high-induction) region, a in (0.4, 1)."""
-    g1 = 2.0 * F * k - (10.0 / 9.0 - F)
-    g2 = 2.0 * F * k - (4.0 / 3.0 - F) * F
-    g3 = 2.0 * F * k - (25.0 / 9.0 - 2.0 * F)
-    if abs(g3) < 1e-6:
-        return 1.0 - 0.5 / math.sqrt(abs(g2))
-    return (g1 - math.sqrt(abs(g2))) / g3
-
-
-@njit(cache=True, inline="always")
-def thrust_coefficient_momentum(a, F):
-    """Local thrust coefficient of momentum theory with Buhl's correction (a > 0.4)
-    and the propeller-brake branch (a > 1), as used by CCBlade/AeroDyn."""
-    if a <= 0.4:
-        return 4.0 * F * a * (1.0 - a)
-    if a < 1.0:
-        return 8.0 / 9.0 + (4.0 * F - 40.0 / 9.0) * a + (50.0 / 9.0 - 4.0 * F) * a * a
-    return 4.0 * F * a * (a - 1.0)
-
-
-@njit(cache=True)
-def _residual(phi, Vx, Vy, s, sigma, theta, R_tip, R_hub, B, cl_row, cd_row, cm_row, spec,
-              tip_loss, hub_mode, ai_drag, ti_drag, tan_ind):
-    """Ning's residual at phi and the induction factors there.
-
-    Returns (R, a, ap, F, valid, brake)."""
-    sphi = math.sin(phi)
-    cphi = math.cos(phi)
-    cl, cd, cm, dcl, dcd = polar_lookup(phi - theta, cl_row, cd_row, cm_row, spec)
-    cn = cl * cphi + (cd * sphi if ai_drag else 0.0)
-    ct = cl * sphi - (cd * cphi if ti_drag else 0.0)
-    F = prandtl_factor(s, sphi, R_tip, R_hub, B, tip_loss, hub_mode)
-    k = sigma * cn / (4.0 * F * sphi * sphi)
-    if tan_ind:
-        den = 4.0 * F * sphi * cphi
-        if abs(den) < 1e-12:
-            den = 1e-12 if den >= 0 else -1e-12
-        kp = sigma * ct / den
-    else:
-        kp = 0.0
-    lam = Vy / Vx
-    valid = True
-    brake = phi < 0.0
-    if not brake:
-        if k <= 2.0 / 3.0:
-            if abs(1.0 + k) < 1e-12:
-                a = 1e6
-            else:
-                a = k / (1.0 + k)
-            if k < -1.0:
-                valid = False
-            R = sphi * (1.0 + k) - cphi / lam * (1.0 - kp)
-        else:
-            a = buhl_induction(k, F)
-            om = 1.0 - a
-            if om < 1e-12:
-                om = 1e-12
-            R = sphi / om - cphi / lam * (1.0 - kp)
-    else:
-        if abs(k - 1.0) < 1e-12:
-            a = 1e6
-            valid = False
-        else:
-            a = k / (k - 1.0)
-        if k <= 1.0:
-            valid = False
-        R = sphi * (1.0 - k) - cphi / lam * (1.0 - kp)
-    if abs(1.0 - kp) < 1e-12:
-        ap = 1e6
-    else:
-        ap = kp / (1.0 - kp)
-    if not tan_ind:
-        ap = 0.0
-    return R, a, ap, F, valid, brake
-
-
-@njit(cache=True)
-def _brent(lo, hi, f_lo, f_hi, Vx, Vy, s, sigma, theta, R_tip, R_hub, B, cl_row, cd_row, cm_row,
-           spec, tip_loss, hub_mode, ai_drag, ti_drag, tan_ind):
-    """Brent's root finder on the residual in [lo, hi] with f(lo) f(hi) <= 0."""
-    a_ = lo
-    b_ = hi
-    fa = f_lo
-    fb = f_hi
-    if fa == 0.0:
-        return a_
-    if fb == 0.0:
-        return b_
-    c_ = a_
-    fc = fa
-    d_ = b_ - a_
-    e_ = d_
-    for _ in range(100):
-        if fb * fc > 0.0:
-            c_ = a_
-            fc = fa
-            d_ = b_ - a_
-            e_ = d_
-        if abs(fc) < abs(fb):
-            a_ = b_
-            b_ = c_
-            c_ = a_
-            fa = fb
-            fb = fc
-            fc = fa
-        tol = 2.0 * 2.2e-16 * abs(b_) + 0.5e-10
-        m = 0.5 * (c_ - b_)
-        if abs(m) <= tol or fb == 0.0:
-            return b_
-        if abs(e_) >= tol and abs(fa) > abs(fb):
-            s_ = fb / fa
-            if a_ == c_:
-                pp = 2.0 * m * s_
-                qq = 1.0 - s_
-            else:
-                qq = fa / fc
-                r_ = fb / fc
-                pp = s_ * (2.0 * m * qq * (qq - r_) - (b_ - a_) * (r_ - 1.0))
-                qq = (qq - 1.0) * (r_ - 1.0) * (s_ - 1.0)
-            if pp > 0.0:
-                qq = -qq
-            else:
-                pp = -pp
-            if 2.0 * pp < min(3.0 * m * qq - abs(tol * qq), abs(e_ * qq)):
-                e_ = d_
-                d_ = pp / qq
-            else:
-                d_ = m
-                e_ = m
-        else:
-            d_ = m
-            e_ = m
-        a_ = b_
-        fa = fb
-        if abs(d_) > tol:
-            b_ += d_
-        else:
-            b_ += tol if m > 0 else -tol
-        fb = _residual(b_, Vx, Vy, s, sigma, theta, R_tip, R_hub, B, cl_row, cd_row, cm_row, spec,
-                       tip_loss, hub_mode, ai_drag, ti_drag, tan_ind)[0]
-    return b_
-
-
-@njit(cache=True)
-def steady_element(Vx, Vy, s, sigma, theta, R_tip, R_hub, B, cl_row, cd_row, cm_row, spec,
-                   tip_loss, hub_mode, ai_drag, ti_drag, tan_ind, fixed_ind):
-    """Equilibrium BEM of one element (eq. 4.15, Ning 2014): (phi, a, ap, F, flag).
-
-    ``theta`` = twist + pitch; ``Vx``, ``Vy``: normal and leadwise velocities of the
-    undisturbed relative flow.  Never fails: without a valid solution flag 5 and
-    a = a' = 0 are returned.  With ``fixed_ind``, on the tip or hub radius with its loss
-    factor on, AeroDyn's fixed inductions a = 1, a' = 0 (:func:`fixed_induction`)."""
-    if fixed_induction(s, R_tip, R_hub, tip_loss, hub_mode, fixed_ind):
-        return math.atan2(0.0, Vy), 1.0, 0.0, F_MIN, 0
-    if Vx < 1e-3 or Vy < 1e-3 or s <= R_hub or s >= R_tip:
-        return math.atan2(Vx, Vy), 0.0, 0.0, 1.0, 5
-    args = (Vx, Vy, s, sigma, theta, R_tip, R_hub, B, cl_row, cd_row, cm_row, spec,
-            tip_loss, hub_mode, ai_drag, ti_drag, tan_ind)
-    lo = EPS_PHI
-    hi = 0.5 * np.pi
-    f_lo = _residual(lo, *args)[0]
-    f_hi = _residual(hi, *args)[0]
-    found = f_lo * f_hi <= 0.0
-    if not found:
-        g_lo = _residual(-0.25 * np.pi, *args)[0]
-        g_hi = _residual(-EPS_PHI, *args)[0]
-        if g_lo < 0.0 and g_hi > 0.0:
-            lo, hi, f_lo, f_hi = -0.25 * np.pi, -EPS_PHI, g_lo, g_hi
-            found = True
-        else:
-            g_lo = f_hi
-            g_hi = _residual(np.pi - EPS_PHI, *args)[0]
-            if g_lo * g_hi <= 0.0:
-                lo, hi, f_lo, f_hi = 0.5 * np.pi, np.pi - EPS_PHI, g_lo, g_hi
-                found = True
-    if not found:
-        # scan the whole circle for any sign change with a valid solution
-        n = 72
-        prev_phi = -np.pi + EPS_PHI
-        prev_f = _residual(prev_phi, *args)[0]
-        for i in range(1, n + 1):
-            ph = -np.pi + EPS_PHI + i * (2.0 * np.pi - 2.0 * EPS_PHI) / n
-            if abs(ph) < EPS_PHI:
-                ph = EPS_PHI
-            f = _residual(ph, *args)[0]
-            if prev_f * f <= 0.0 and (prev_phi > 0.0) == (ph > 0.0):
-                lo, hi, f_lo, f_hi = prev_phi, ph, prev_f, f
-                found = True
-                break
-            prev_phi = ph
-            prev_f = f
-    if not found:
-        return math.atan2(Vx, Vy), 0.0, 0.0, 1.0, 5
-    phi = _brent(lo, hi, f_lo, f_hi, *args)
-    R, a, ap, F, valid, brake = _residual(phi, *args)
-    if not valid or not (abs(a) < 1e3) or not (abs(ap) < 1e3):
-        return math.atan2(Vx, Vy), 0.0, 0.0, F, 5
-    if brake:
-        flag = 2
-    elif phi > 0.5 * np.pi:
-        flag = 3
-    elif a < 0.0:
-        flag = 4
-    elif a > 0.4:
-        flag = 1
-    else:
-        flag = 0
-    return phi, a, ap, F, flag
-
-
-@njit(cache=True, inline="always")
-def element_loads(Un, Ul, chord, theta, rho, cl_row, cd_row, cm_row, spec):
-    """Element loads per unit span (eq. 4.35) from the relative flow.
-
-    Returns (f_n, f_l, m, alpha, cl, cd, W, df_n/dU_n)."""
-    W2 = Un * Un + Ul * Ul
-    W = math.sqrt(W2)
-    phi = math.atan2(Un, Ul)
-    alpha = phi - theta
-    cl, cd, cm, dcl, dcd = polar_lookup(alpha, cl_row, cd_row, cm_row, spec)
-    h = 0.5 * rho * chord
-    fn = h * W * (cl * Ul + cd * Un)
-    fl = h * W * (cl * Un - cd * Ul)
-    m = -h * chord * W2 * cm
-    if W > 1e-9:
-        dal = Ul / W2
-        dfn = h * ((Un / W) * (cl * Ul + cd * Un) + W * (dcl * dal * Ul + dcd * dal * Un + cd))
-    else:
-        dfn = 0.0
-    if alpha < -np.pi or alpha >= np.pi:
-        alpha = (alpha + np.pi) % (2.0 * np.pi) - np.pi
-    return fn, fl, m, alpha, cl, cd, W, dfn
-
-
-# ------------------------------------------------------------ unsteady airfoil
-@njit(cache=True, inline="always")
-def _separation_point(cn, cn_pot):
-    """f = (2 sqrt(C_n / C_n,pot) - 1)^2, clipped to [0, 1] (AeroDyn Get_f_from_Lookup; 1 at
-    alpha0, where C_n,pot = C_nalpha/beta (alpha - alpha0) vanishes)."""
-    tmp = 0.0
-    if abs(cn_pot) > 1e-9 and cn != 0.0:
-        tmp = cn / cn_pot
-        if tmp < 0.0:
-            tmp = 0.0
-    r = 2.0 * math.sqrt(tmp) - 1.0
-    f = r * r
-    return f if f < 1.0 else 1.0
-
-
-@njit(cache=True, inline="always")
-def _ua_f(alpha, cnab, a0, cd0, p, ocl, ocd, ocm, spec):
-    """Separation point f and fully separated C_n at alpha from the static polar (AeroDyn
-    Get_f_from_Lookup, UA_Mod 3): C_n = C_l cos a + (C_d - C_d0) sin a,
-    f = (2 sqrt(C_n / (C_nalpha/beta (a - a0))) - 1)^2 clipped to [0, 1]."""
-    cl, cd, cm, dcl, dcd = _lookup_flat(alpha, p, ocl, ocd, ocm, spec)
-    cn = cl * math.cos(alpha) + (cd - cd0) * math.sin(alpha)
-    den = cnab * (alpha - a0)
-    f = _separation_point(cn, den)
-    cnfs = 0.0
-    if f < 1.0 - 1e-9:
-        cnfs = (cn - den * f) / (1.0 - f)
-    return f, cnfs
-
-
-@njit(cache=True, inline="always")
-def _ua_f_fc(alpha, cnab, a0, cd0, eta, p, ocl, ocd, ocm, spec):
-    """(f, f_c) at alpha from one polar lookup: f as :func:`_ua_f`; the chordwise separation
-    point as AeroDyn Get_f_c_from_Lookup: C_c = C_l sin a - (C_d - C_d0) cos a,
-    f_c = min(1.44, (C_c/(eta C_nalpha/beta (a - a0) tan a) + 0.2)^2)."""
-    cl, cd, cm, dcl, dcd = _lookup_flat(alpha, p, ocl, ocd, ocm, spec)
-    ca = math.cos(alpha)
-    sa = math.sin(alpha)
-    cn = cl * ca + (cd - cd0) * sa
-    da = alpha - a0
-    den = cnab * da
-    f = _separation_point(cn, den)
-    denc = eta * den * sa / ca
-    if abs(alpha) < 1e-6 or abs(da) < 1e-6 or abs(denc) < 1e-12:
-        return f, FC_LIMIT
-    rc = (cl * sa - (cd - cd0) * ca) / denc + 0.2
-    fc = rc * rc
-    return f, (fc if fc < FC_LIMIT else FC_LIMIT)
-
-
-@njit(cache=True, inline="always")
-def _ua_weight(alpha, W, p):
-    """1: unsteady airfoil output, 0: static polar (large |alpha| or little flow), linear between."""
-    if W < p[P_UAUMIN]:
-        return 0.0
-    cut = p[P_UACUT]
-    aa = abs(alpha)
-    if aa <= cut - UA_BLEND:
-        return 1.0
-    if aa >= cut:
-        return 0.0
-    return (cut - aa) / UA_BLEND
-
-
-@njit(cache=True, inline="always")
-def _ua_beta(W, p):
-    M = W / p[P_SOUND]
-    if M > 0.95:
-        M = 0.95
-    return math.sqrt(1.0 - M * M)
-
-
-@njit(cache=True, inline="always")
-def _ua_output(alpha, W, xs, j, n3, ou, N, k, p, ocl, ocd, ocm, spec):
-    """(C_l, C_d) of the unsteady airfoil model at element (state index j) for the angle of
-    attack alpha and relative speed W (UA_Mod 3 output equations, see the module notes)."""
-    a0 = p[ou + U_A0 * N + k]
-    cd0 = p[ou + U_CD0 * N + k]
-    eta = p[ou + U_ETA * N + k]
-    A1 = p[ou + U_A1 * N + k]
-    A2 = p[ou + U_A2 * N + k]
-    cnab = p[ou + U_CNA * N + k] / _ua_beta(W, p)
-    ae = xs[S_Z1 * n3 + j] + xs[S_Z2 * n3 + j] + (1.0 - A1 - A2) * (alpha - a0)
-    ff = xs[S_FF * n3 + j]
-    ffc = xs[S_FC * n3 + j]
-    cncirc = cnab * ae
-    f_e, cnfs = _ua_f(ae + a0, cnab, a0, cd0, p, ocl, ocd, ocm, spec)
-    cn = cncirc * ff + cnfs * (1.0 - ff)
-    cc = eta * cncirc * math.tan(ae + a0) * (math.sqrt(ffc if ffc > 0.0 else 0.0) - 0.2)
-    ca = math.cos(alpha)
-    sa = math.sin(alpha)
-    return cn * ca + cc * sa, cn * sa - cc * ca + cd0
-
-
-@njit(cache=True, inline="always")
-def _ua_clamp(alpha, p):
-    cut = p[P_UACUT]
-    if alpha > cut:
-        return cut
-    if alpha < -cut:
-        return -cut
-    return alpha
-
-
-@njit(cache=True, fastmath={"arcp", "contract", "afn"})
-def ua_advance(x, work, p, dt):
-    """Advance the unsteady-airfoil states by dt with the angle of attack and relative
-    speed of each element held (stored in ``work`` by :func:`_rotor_eval`); each state is
-    a first-order lag, advanced exactly: z <- z_ss + (z - z_ss) exp(-dt/tau).
-    ``dt`` < 0: set every state to its steady value (the initial state)."""
-    N = int(p[P_N])
-    G = int(p[P_NGRID])
-    spec = p[P_SPEC:P_SPEC + 7]
-    oc = HEADER + N_ARRAYS * N
-    ou = oc + 3 * N * G
-    n3 = 3 * N
-    xs = x[N:]
-    for X in range(3):
-        for k in range(N):
-            j = X * N + k
-            if p[ou + U_ON * N + k] < 0.5:
-                continue
-            alpha = _ua_clamp(work[9 * N + j], p)
-            W = work[12 * N + j]
-            ocl = oc + k * G
-            ocd = ocl + N * G
-            ocm = ocd + N * G
-            a0 = p[ou + U_A0 * N + k]
-            cd0 = p[ou + U_CD0 * N + k]
-            eta = p[ou + U_ETA * N + k]
-            A1 = p[ou + U_A1 * N + k]
-            A2 = p[ou + U_A2 * N + k]
-            beta = _ua_beta(W, p)
-            cnab = p[ou + U_CNA * N + k] / beta
-            ar = alpha - a0
-            if dt < 0.0:
-                xs[S_Z1 * n3 + j] = A1 * ar
-                xs[S_Z2 * n3 + j] = A2 * ar
-                xs[S_CNP * n3 + j] = cnab * ar
-                f, fc = _ua_f_fc(alpha, cnab, a0, cd0, eta, p, ocl, ocd, ocm, spec)
-                xs[S_FF * n3 + j] = f
-                xs[S_FC * n3 + j] = fc
-                continue
-            Wc = W if W > 1e-3 else 1e-3
-            Tu = 0.5 * p[HEADER + A_CHORD * N + k] / Wc
-            if Tu < 0.001:
-                Tu = 0.001
-            elif Tu > 50.0:
-                Tu = 50.0
-            s_ = dt / Tu                                   # ds, semichords travelled
-            b2 = beta * beta
-            e1 = math.exp(-s_ * p[ou + U_B1 * N + k] * b2)
-            e2 = math.exp(-s_ * p[ou + U_B2 * N + k] * b2)
-            z1 = A1 * ar + (xs[S_Z1 * n3 + j] - A1 * ar) * e1
-            z2 = A2 * ar + (xs[S_Z2 * n3 + j] - A2 * ar) * e2
-            xs[S_Z1 * n3 + j] = z1
-            xs[S_Z2 * n3 + j] = z2
-            cnpot = cnab * (z1 + z2 + (1.0 - A1 - A2) * ar)
-            ep = math.exp(-s_ / p[ou + U_TP * N + k])
-            cnp = cnpot + (xs[S_CNP * n3 + j] - cnpot) * ep
-            xs[S_CNP * n3 + j] = cnp
-            af = _ua_clamp(cnp / cnab + a0, p)
-            fp, fcp = _ua_f_fc(af, cnab, a0, cd0, eta, p, ocl, ocd, ocm, spec)
-            ef = math.exp(-s_ / p[ou + U_TF0 * N + k])
-            xs[S_FF * n3 + j] = fp + (xs[S_FF * n3 + j] - fp) * ef
-            xs[S_FC * n3 + j] = fcp + (xs[S_FC * n3 + j] - fcp) * ef
 
 
 # ------------------------------------------------------------ rotor evaluation
-@njit(cache=True, inline="always")
-def _lookup_flat(alpha, p, ocl, ocd, ocm, spec):
-    """polar_lookup on rows stored flat in ``p`` at offsets ocl/ocd/ocm (no slicing)."""
-    i, f, h = aoa_locate(alpha, spec)
-    c0 = p[ocl + i]
-    c1 = p[ocl + i + 1]
-    d0 = p[ocd + i]
-    d1 = p[ocd + i + 1]
-    m0 = p[ocm + i]
-    m1 = p[ocm + i + 1]
-    return c0 + f * (c1 - c0), d0 + f * (d1 - d0), m0 + f * (m1 - m0), (c1 - c0) / h, (d1 - d0) / h
-
-
 @njit(cache=True, fastmath={"arcp", "contract", "afn"})
 def _rotor_eval(xind, u, p, y, write_y, work):
     """All blades and elements at induction state ``xind``.
@@ -1244,113 +660,6 @@ def bem_equilibrium(x0, u, p, max_iter, tol):
         if res < tol:
             break
     return x, res, it + 1
-
-
-# --------------------------------------------------------- steady rotor (table)
-@njit(cache=True)
-def steady_rotor_coefficients(tsr_grid, pitch_grid, U, s_, r_, w_, ch_, tw_, sg_, cl_all, cd_all,
-                              cm_all, spec, rho, R_tip, R_hub, beta, tilt, shear, hub_height,
-                              n_sectors, tip_loss, hub_mode, ai_drag, ti_drag, tan_ind, fixed_ind):
-    """Steady Cp, Ct, Cq over a TSR x pitch grid (CCBlade's rotor integration).
-
-    Per azimuth sector (n_sectors equally spaced) every element is solved with
-    :func:`steady_element` in the local inflow (power-law shear over the height
-    of the element above the hub, tilt and cone as in :func:`_rotor_eval`), the
-    loads are summed with the weights ``w_`` and averaged over the sectors.
-    lambda = Omega R_tip / U; coefficients on the swept area pi (R_tip cos beta)^2.
-    Returns (cp, ct, cq, flag_counts (n_tsr, n_pitch, 6))."""
-    nt = tsr_grid.shape[0]
-    npi = pitch_grid.shape[0]
-    N = s_.shape[0]
-    G = int(spec[6])
-    B = 3
-    cp = np.zeros((nt, npi))
-    ct = np.zeros((nt, npi))
-    cq = np.zeros((nt, npi))
-    flags = np.zeros((nt, npi, 6))
-    cb = math.cos(beta)
-    sb = math.sin(beta)
-    cti = math.cos(tilt)
-    sti = math.sin(tilt)
-    Rs = R_tip * cb
-    qA = 0.5 * rho * np.pi * Rs * Rs * U * U
-    for i in range(nt):
-        Om = tsr_grid[i] * U / R_tip
-        for j in range(npi):
-            T = 0.0
-            Qt = 0.0
-            for js in range(n_sectors):
-                psi = 2.0 * np.pi * js / n_sectors
-                spx = math.sin(psi)
-                cpx = math.cos(psi)
-                for k in range(N):
-                    s = s_[k]
-                    # element position (hub frame): x = s sin beta, radial s cos beta
-                    h = -s * sb * sti + s * cb * cpx * cti
-                    V = U
-                    if shear != 0.0:
-                        z = 1.0 + h / hub_height
-                        V = U * (z ** shear if z > 0.0 else 0.0)
-                    Uxa = V * cti
-                    Uz = V * sti
-                    wr = Uz * cpx
-                    wt = -Uz * spx
-                    Vx = Uxa * cb - wr * sb
-                    Vy = Om * r_[k] - wt
-                    theta = tw_[k] + pitch_grid[j]
-                    clr = cl_all[k * G:(k + 1) * G]
-                    cdr = cd_all[k * G:(k + 1) * G]
-                    cmr = cm_all[k * G:(k + 1) * G]
-                    phi, a, ap, F, flag = steady_element(Vx, Vy, s, sg_[k], theta, R_tip, R_hub, B,
-                                                         clr, cdr, cmr, spec, tip_loss, hub_mode,
-                                                         ai_drag, ti_drag, tan_ind, fixed_ind)
-                    flags[i, j, flag] += 1.0
-                    Un = Vx * (1.0 - a)
-                    Ul = Vy * (1.0 + ap)
-                    fn, fl, m, alpha, cl, cd, W, dfn = element_loads(Un, Ul, ch_[k], theta, rho,
-                                                                   clr, cdr, cmr, spec)
-                    T += fn * cb * w_[k]
-                    Qt += fl * r_[k] * w_[k]
-            T *= B / n_sectors
-            Qt *= B / n_sectors
-            ct[i, j] = T / qA
-            cq[i, j] = Qt / (qA * Rs)
-            cp[i, j] = Qt * Om / (qA * U)
-    return cp, ct, cq, flags
-
-
-@njit(cache=True)
-def steady_annuli(U, Om, pitch, s_, r_, ch_, tw_, sg_, cl_all, cd_all, cm_all, spec, rho,
-                  R_tip, R_hub, beta, tip_loss, hub_mode, ai_drag, ti_drag, tan_ind, fixed_ind):
-    """Axisymmetric steady BEM per element (no tilt, no shear): arrays
-    (phi, a, ap, F, flag, f_n, f_l, alpha, V_x, V_y) for verification and momentum checks."""
-    N = s_.shape[0]
-    G = int(spec[6])
-    out = np.zeros((10, N))
-    cb = math.cos(beta)
-    for k in range(N):
-        Vx = U * cb
-        Vy = Om * r_[k]
-        theta = tw_[k] + pitch
-        clr = cl_all[k * G:(k + 1) * G]
-        cdr = cd_all[k * G:(k + 1) * G]
-        cmr = cm_all[k * G:(k + 1) * G]
-        phi, a, ap, F, flag = steady_element(Vx, Vy, s_[k], sg_[k], theta, R_tip, R_hub, 3,
-                                             clr, cdr, cmr, spec, tip_loss, hub_mode, ai_drag,
-                                             ti_drag, tan_ind, fixed_ind)
-        fn, fl, m, alpha, cl, cd, W, dfn = element_loads(Vx * (1.0 - a), Vy * (1.0 + ap), ch_[k],
-                                                       theta, rho, clr, cdr, cmr, spec)
-        out[0, k] = phi
-        out[1, k] = a
-        out[2, k] = ap
-        out[3, k] = F
-        out[4, k] = flag
-        out[5, k] = fn
-        out[6, k] = fl
-        out[7, k] = alpha
-        out[8, k] = Vx
-        out[9, k] = Vy
-    return out
 
 
 # ------------------------------------------------------------- build time

@@ -62,6 +62,7 @@ from numba import njit
 from pydantic import Field, field_validator, model_validator
 
 from wtsim.dynamics.aero import bem as K
+from wtsim.dynamics.aero import bem_layout as L
 from wtsim.dynamics.aero.airfoils import UA_ROWS
 from wtsim.dynamics.aero.blade import (BladeElements, blade_stations_from_deck, discretise_blade, ua_from_deck,
                                        polar_table_from_deck)
@@ -261,7 +262,7 @@ class BEMAero(Block):
             Signal("bem_state_flags", "-", n3, "BEM state per element (0 normal .. 5 degenerate)"),
             Signal("blade_root_moop_n_m", "N*m", 3, "aerodynamic out-of-plane root moment (RootMyc-like)"),
             Signal("blade_root_moip_n_m", "N*m", 3, "aerodynamic in-plane root moment (RootMxc-like)"),
-            Signal("bem_work", "-", K.WORK_ROWS * self.params.n_elements,
+            Signal("bem_work", "-", L.WORK_ROWS * self.params.n_elements,
                    "the rotor evaluation kept for the state update (internal: induction-ODE annulus "
                    "sums, element angle of attack and relative speed)"),
         )
@@ -280,11 +281,11 @@ class BEMAero(Block):
         return st
 
     def n_outputs(self) -> int:  # instance-level: sizes depend on N
-        return K.work_offset(self.params.n_elements) + K.WORK_ROWS * self.params.n_elements
+        return K.work_offset(self.params.n_elements) + L.WORK_ROWS * self.params.n_elements
 
     def n_states(self) -> int:
         n = self.params.n_elements
-        return n * (1 + 3 * K.N_UA_STATES) if self.params.unsteady_airfoil else n
+        return n * (1 + 3 * L.N_UA_STATES) if self.params.unsteady_airfoil else n
 
     # ------------------------------------------------------------- packing
     def pack_params(self) -> np.ndarray:
@@ -292,51 +293,51 @@ class BEMAero(Block):
         n = p.n_elements
         s = p.element_s_m
         R = p.tip_radius_m
-        head = np.zeros(K.HEADER)
-        head[K.P_N] = n
-        head[K.P_B] = 3
-        head[K.P_RHO] = p.air_density_kg_m3
-        head[K.P_RTIP] = R
-        head[K.P_RHUB] = p.hub_radius_m
-        head[K.P_PRECONE] = p.precone_rad
-        head[K.P_TILT] = p.tilt_rad
-        head[K.P_DYN] = 1.0 if p.dynamic_inflow else 0.0
-        head[K.P_OBL] = {"none": K.OBL_NONE, "glauert": K.OBL_GLAUERT, "schepers": K.OBL_SCHEPERS}[p.oblique_model]
-        head[K.P_C1] = p.schepers_c1
-        head[K.P_PSI1] = p.schepers_psi1_rad
-        head[K.P_C2] = p.schepers_c2
-        head[K.P_PSI2] = p.schepers_psi2_rad
-        head[K.P_TIPLOSS] = 1.0 if p.tip_loss else 0.0
-        head[K.P_HUBLOSS] = {"off": 0, "aerodyn": 1, "report": 2}[p.hub_loss]
-        head[K.P_FIXIND] = 1.0 if p.fixed_inductions else 0.0
-        head[K.P_AIDRAG] = 1.0 if p.drag_in_axial_induction else 0.0
-        head[K.P_TIDRAG] = 1.0 if p.drag_in_tangential_induction else 0.0
-        head[K.P_TANIND] = 1.0 if p.tangential_induction else 0.0
-        head[K.P_WINDMODE] = 1.0 if self.per_blade_wind else 0.0
-        head[K.P_NITER] = p.tangential_iterations
-        head[K.P_RSWEPT] = R * np.cos(p.precone_rad)
+        head = np.zeros(L.HEADER)
+        head[L.P_N] = n
+        head[L.P_B] = 3
+        head[L.P_RHO] = p.air_density_kg_m3
+        head[L.P_RTIP] = R
+        head[L.P_RHUB] = p.hub_radius_m
+        head[L.P_PRECONE] = p.precone_rad
+        head[L.P_TILT] = p.tilt_rad
+        head[L.P_DYN] = 1.0 if p.dynamic_inflow else 0.0
+        head[L.P_OBL] = {"none": L.OBL_NONE, "glauert": L.OBL_GLAUERT, "schepers": L.OBL_SCHEPERS}[p.oblique_model]
+        head[L.P_C1] = p.schepers_c1
+        head[L.P_PSI1] = p.schepers_psi1_rad
+        head[L.P_C2] = p.schepers_c2
+        head[L.P_PSI2] = p.schepers_psi2_rad
+        head[L.P_TIPLOSS] = 1.0 if p.tip_loss else 0.0
+        head[L.P_HUBLOSS] = {"off": 0, "aerodyn": 1, "report": 2}[p.hub_loss]
+        head[L.P_FIXIND] = 1.0 if p.fixed_inductions else 0.0
+        head[L.P_AIDRAG] = 1.0 if p.drag_in_axial_induction else 0.0
+        head[L.P_TIDRAG] = 1.0 if p.drag_in_tangential_induction else 0.0
+        head[L.P_TANIND] = 1.0 if p.tangential_induction else 0.0
+        head[L.P_WINDMODE] = 1.0 if self.per_blade_wind else 0.0
+        head[L.P_NITER] = p.tangential_iterations
+        head[L.P_RSWEPT] = R * np.cos(p.precone_rad)
         # annulus pair around 2/3 R (skew angle, eq. 5.70)
         x23 = 2.0 / 3.0 * R
         k23 = int(np.clip(np.searchsorted(s, x23) - 1, 0, n - 2))
-        head[K.P_K23] = k23
-        head[K.P_W23] = float(np.clip((x23 - s[k23]) / (s[k23 + 1] - s[k23]), 0.0, 1.0))
-        head[K.P_NGRID] = int(p.aoa_grid_spec[6])
-        head[K.P_SKEWMAX] = p.max_skew_rad
-        head[K.P_SKEWMOM] = 1.0 if p.skewed_momentum == "glauert" else 0.0
-        head[K.P_ELASTIC] = 1.0 if self.elastic else 0.0
-        head[K.P_NACYAW] = 1.0 if p.nacelle_yaw_input else 0.0
-        head[K.P_UA] = 1.0 if p.unsteady_airfoil else 0.0
-        head[K.P_SOUND] = p.speed_of_sound_m_s
-        head[K.P_UACUT] = p.ua_cutout_rad
-        head[K.P_UAUMIN] = p.ua_min_speed_m_s
-        head[K.P_SPEC:K.P_SPEC + 7] = p.aoa_grid_spec
+        head[L.P_K23] = k23
+        head[L.P_W23] = float(np.clip((x23 - s[k23]) / (s[k23 + 1] - s[k23]), 0.0, 1.0))
+        head[L.P_NGRID] = int(p.aoa_grid_spec[6])
+        head[L.P_SKEWMAX] = p.max_skew_rad
+        head[L.P_SKEWMOM] = 1.0 if p.skewed_momentum == "glauert" else 0.0
+        head[L.P_ELASTIC] = 1.0 if self.elastic else 0.0
+        head[L.P_NACYAW] = 1.0 if p.nacelle_yaw_input else 0.0
+        head[L.P_UA] = 1.0 if p.unsteady_airfoil else 0.0
+        head[L.P_SOUND] = p.speed_of_sound_m_s
+        head[L.P_UACUT] = p.ua_cutout_rad
+        head[L.P_UAUMIN] = p.ua_min_speed_m_s
+        head[L.P_SPEC:L.P_SPEC + 7] = p.aoa_grid_spec
         r = s * np.cos(p.precone_rad)
         arrays = [s, r, p.element_width_m, p.chord_m, p.twist_rad, K.fa_weighting(s / R),
                   3.0 * p.chord_m / (2.0 * np.pi * s), s - p.hub_radius_m]
         if p.unsteady_airfoil:
             ua = np.concatenate([p.ua_coefficients.ravel(), p.ua_enabled])
         else:
-            ua = np.zeros(K.N_UA_ROWS * n)
+            ua = np.zeros(L.N_UA_ROWS * n)
         return np.concatenate([head, *arrays, p.polar_cl.ravel(), p.polar_cd.ravel(),
                                p.polar_cm.ravel(), ua]).astype(np.float64)
 
@@ -504,16 +505,13 @@ def _bench_loop(n, x, u, y, p, dt):
         K.bem_update(0.0, dt, x, u, p, y)
 
 
-def bench_aero_update(n: int = 20000, turbine="nrel5mw", n_elements: int = 14) -> float:
+def bench_aero_update(turbine, n: int = 20000, n_elements: int = 14) -> float:
     """Microseconds per aero step of :class:`BEMAero` (output kernel + update kernel:
     3 blades x ``n_elements`` elements including the induction ODE step), called
-    from compiled code as the scheduler does; NREL 5-MW at 11.4 m/s, 12.1 rpm,
-    5 deg yaw error (so the skew terms are exercised), rotating azimuth.
-    ``turbine``: a name/path for :func:`~wtsim.model.turbine.load_turbine` or a Turbine."""
-    from wtsim.model.turbine import load_turbine
-
-    tb = load_turbine(turbine) if isinstance(turbine, (str, bytes)) or hasattr(turbine, "__fspath__") else turbine
-    blk = BEMAero.from_turbine(tb, n_elements=n_elements)
+    from compiled code as the scheduler does; ``turbine`` (a Turbine; the NREL 5-MW in the
+    benchmarks) at 11.4 m/s, 12.1 rpm, 5 deg yaw error (so the skew terms are exercised),
+    rotating azimuth."""
+    blk = BEMAero.from_turbine(turbine, n_elements=n_elements)
     p = blk.pack_params()
     u = blk.input_vector(11.4, 1.2671, 0.0, np.radians(5.0), 0.3)
     x = blk.equilibrium_state(u, p)

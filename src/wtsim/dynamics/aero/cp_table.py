@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from wtsim.dynamics.aero import bem as K
+from wtsim.dynamics.aero import bem_steady as K
 from wtsim.dynamics.aero.blade import blade_stations_from_deck, discretise_blade, polar_table_from_deck
 from wtsim.io.rotor_performance import RotorPerformance, write_rotor_performance
 
@@ -129,10 +129,7 @@ def write_cp_table(turbine, tsr_spec: str = "2:14:0.25", pitch_spec: str = "-1:2
                    out: str | Path = "Cp_Ct_Cq.txt", wind_m_s: float = 11.4, title: str | None = None,
                    **options) -> RotorPerformance:
     """Compute the surface on "start:stop:step" grids (TSR [-], pitch [deg]) and write it
-    to ``out`` in ROSCO's format; returns the surface."""
-    if isinstance(turbine, (str, Path)):
-        from wtsim.model.turbine import load_turbine
-        turbine = load_turbine(turbine)
+    to ``out`` in ROSCO's format; returns the surface.  ``turbine``: as :func:`compute_cp_table`."""
     tsr = parse_range_spec(tsr_spec)
     pitch_deg = parse_range_spec(pitch_spec)
     perf = compute_cp_table(turbine, tsr, np.radians(pitch_deg), wind_m_s, **options)

@@ -133,7 +133,7 @@ def tower_drag_from_turbine(turbine, name: str = "tower_drag", shear_exponent: f
     """The block for ``turbine``'s tower on the structural model's element layout
     (``structure_data``: :class:`~wtsim.dynamics.structure.components.StructureData`,
     default built from the turbine)."""
-    from wtsim.dynamics.structure.components import structure_from_turbine
+    from wtsim.dynamics.structure.from_deck import structure_from_turbine
 
     sd = structure_data if structure_data is not None else structure_from_turbine(turbine)
     tw, sub = sd.tower, sd.substructure

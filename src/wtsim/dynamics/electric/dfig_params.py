@@ -57,7 +57,8 @@ from typing import Annotated
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from wtsim.dynamics.electric.dfig import DFIGParams
+from wtsim.dynamics.electric.dfig import DFIGParams, dfig_output, pack_dfig_params
+from wtsim.dynamics.electric.dfig_control import steady_state
 
 
 LeakagePu = Annotated[float, Field(gt=0.0, le=0.5)]
@@ -245,9 +246,6 @@ def _with_rated_efficiency(pr, spec: ElectricalSpec, eta: float, w_rated: float 
     friction and windage (scaling with speed^2) and stray load loss (scaling with
     torque^2), by ``core_loss_share`` and ``stray_load_share`` (stated assumption:
     the three of the same order, a third each, for a MW-class machine)."""
-    import numpy as np
-    from wtsim.dynamics.electric.dfig import dfig_output, pack_dfig_params, steady_state
-
     w = float(w_rated if w_rated is not None else spec.synchronous_speed_rad_s)
     p_mech = spec.rated_power_w / eta
     p = pack_dfig_params(pr)

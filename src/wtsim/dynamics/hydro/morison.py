@@ -292,15 +292,11 @@ def _bench_loop(n_steps, dt, pw, pm, nw, nt, nm_in):
     return acc
 
 
-def bench_hydro_update(n: int = 200_000, turbine: str = "nrel5mw_monopile", sea: str = "6,10") -> float:
+def bench_hydro_update(waves, hydro, n: int = 200_000) -> float:
     """Microseconds per step of the wave-kinematics and Morison output kernels together
     (interpolation of the realisation at the wet elements, direction and current, Morison
-    drag and inertia, totals), the monopile in a JONSWAP sea."""
-    from wtsim.model.offshore import hydro_blocks
-    from wtsim.model.turbine import load_turbine
-
-    tb = load_turbine(turbine)
-    waves, hydro = hydro_blocks(tb, sea, 0.01, 600.0)
+    drag and inertia, totals) of the blocks ``waves`` and ``hydro`` (e.g. the monopile in a
+    JONSWAP sea, :func:`wtsim.model.offshore.hydro_blocks`) at a 0.01 s step."""
     pw, pm = waves.pack_params(), hydro.pack_params()
     args = (0.01, pw, pm, waves.n_outputs(), hydro.params.n_tower_elements, hydro.n_inputs())
     _bench_loop(10, *args)

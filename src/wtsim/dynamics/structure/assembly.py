@@ -60,6 +60,10 @@ the working point's wind, rotor speed and pitch), mean deflections from the
 fixed-frame static equations with the generator torque balancing the rotor
 torque (:func:`equilibrium`).
 
+Damping: :func:`component_damping` builds the structural damping matrices of the
+clamped blade and tower from the deck's modal damping ratios (see :mod:`.components`);
+:func:`assemble` places them on the component DOFs.
+
 Frames: inertial x downwind, z up, y to the left looking downwind (ElastoDyn);
 shaft axis s = (cos tilt, 0, sin tilt) (downwind, ShftTilt); blade 1 at azimuth
 0 points up, blade X at psi + X 2 pi/3; the rotor turns positively about s.
@@ -88,10 +92,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.linalg import eigh
 
 from wtsim.dynamics.structure.components import StructureData
 
-__all__ = ["Topology", "PhysicalModel", "build_topology", "assemble", "mean_aero_loads",
+__all__ = ["Topology", "PhysicalModel", "build_topology", "component_damping", "assemble", "mean_aero_loads",
            "aero_load_matrix", "equilibrium", "ROT", "TRANS", "FIXED", "ROTOR", "GEN"]
 
 ROT, TRANS = 0, 1
@@ -484,6 +489,73 @@ def _geometric_stiffness(topo, A, forces, grav, aero=None, moments=None):
     return Kg, Q
 
 
+# ------------------------------------------------------------------ component damping
+ZETA_CAP = 0.2
+
+
+def _family_damping(freqs, fam, refs):
+    """zeta per mode: deck values for the first modes of a family, then stiffness-proportional."""
+    zeta = np.zeros(freqs.size)
+    count = {}
+    last = {}
+    for i in np.argsort(freqs):
+        f = fam[i]
+        k = count.get(f, 0)
+        vals = refs.get(f, refs.get("default"))
+        if k < len(vals):
+            zeta[i] = vals[k]
+            last[f] = (vals[k], freqs[i])
+        else:
+            z0, f0 = last.get(f, (vals[-1], freqs[i]))
+            zeta[i] = min(z0 * freqs[i] / f0, ZETA_CAP)
+        count[f] = k + 1
+    return zeta
+
+
+def component_damping(sd: StructureData) -> dict:
+    """Structural damping matrices of the clamped blade (joint DOFs of one blade) and of the
+    clamped tower without top mass (tower joint DOFs), from the deck's modal damping ratios
+    (see :mod:`.components`): C = M Phi diag(2 zeta_k omega_k) Phi^T M."""
+    topo = build_topology(sd, 0.0, 0.0)
+    out = {}
+    A, _, _, _ = point_kinematics(topo, 0.0, sd.drivetrain.gearbox_ratio)
+    for comp in ("blade", "tower"):
+        if comp == "blade":
+            ids = topo.idx["blade"][0].ravel()
+            sel = np.flatnonzero(topo.pt_blade == 0)
+            grp = [topo.group[i] for i in ids]
+            fam = np.array(["flap" if g.startswith("flap") else "edge" if g.startswith("edge") else "torsion"
+                            for g in grp])
+            refs = {"flap": list(sd.blade.zeta_flap), "edge": [sd.blade.zeta_edge],
+                    "torsion": [sd.blade.zeta_edge]}
+        else:
+            ids = topo.idx["tower"].ravel()
+            sel = np.array([k for k in range(len(topo.pt_mass))
+                            if topo.pt_body[k] >= 0 and topo.frame[topo.pt_body[k]] == 0
+                            and topo.group[topo.pt_body[k]].startswith("tower")
+                            and topo.pt_role[k] == "mass"], dtype=np.int64)
+            grp = [topo.group[i] for i in ids]
+            fam = np.array(["fa" if "_fa_" in g else "ss" for g in grp])
+            refs = {"fa": list(sd.tower.zeta_fa), "ss": list(sd.tower.zeta_ss)}
+        a = A[sel][:, :, ids].reshape(-1, ids.size)
+        m3 = np.repeat(topo.pt_mass[sel], 3)
+        M = a.T @ (m3[:, None] * a)
+        K = np.diag(topo.k_spring[ids])
+        w2, phi = eigh(K, M)
+        w = np.sqrt(np.maximum(w2, 0.0))
+        energy = (K.diagonal()[:, None] * phi ** 2)
+        fams = sorted(set(fam))
+        shares = np.array([energy[fam == f].sum(axis=0) for f in fams])
+        mode_fam = np.array([fams[i] for i in np.argmax(shares, axis=0)])
+        zeta = _family_damping(w, mode_fam, refs)
+        Mp = M @ phi
+        out[comp] = Mp @ np.diag(2 * zeta * w) @ Mp.T
+        out[comp + "_freq_hz"] = w / (2 * np.pi)
+        out[comp + "_zeta"] = zeta
+        out[comp + "_family"] = mode_fam
+    return out
+
+
 def assemble(sd: StructureData, omega: float = 0.0, pitch_rad: float = 0.0, psi0: float = 0.0,
              loads: dict | None = None, damping: dict | None = None,
              torque_source: str = "elements", topo: Topology | None = None) -> PhysicalModel:
@@ -492,13 +564,11 @@ def assemble(sd: StructureData, omega: float = 0.0, pitch_rad: float = 0.0, psi0
     ``loads``: mean aerodynamic element loads per unit span of one blade (all blades
     alike): ``{"normal": (N,), "lead": (N,), "moment": (N,)}`` [N/m, N/m, N m/m]
     (None: no aerodynamic load).  ``damping``: structural damping matrices of the
-    components from :func:`wtsim.dynamics.structure.reduction.component_damping`
+    components from :func:`component_damping`
     (computed if None).  ``torque_source``: ``"elements"`` (rotor torque from the
     element lead forces) or ``"input"`` (from the ``aero_torque_n_m`` input; the
     lead forces then load the blades only).
     """
-    from wtsim.dynamics.structure.reduction import component_damping
-
     topo = build_topology(sd, pitch_rad, psi0) if topo is None else topo
     n = topo.n
     bl, dt = sd.blade, sd.drivetrain

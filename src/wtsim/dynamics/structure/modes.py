@@ -27,20 +27,12 @@ from pathlib import Path
 
 import numpy as np
 
-from wtsim.dynamics.structure.assembly import assemble, mean_aero_loads
-from wtsim.dynamics.structure.components import structure_from_turbine
+from wtsim.dynamics.structure.assembly import assemble, component_damping, mean_aero_loads
+from wtsim.dynamics.structure.from_deck import structure_from_turbine
 from wtsim.dynamics.structure.mbc import to_fixed_frame
-from wtsim.dynamics.structure.reduction import (component_damping, modal_analysis, reduce_model,
-                                                reduction_basis, state_space)
+from wtsim.dynamics.structure.reduction import modal_analysis, reduce_model, reduction_basis, state_space
 
 __all__ = ["natural_frequencies", "write_modes_csv", "modal_table", "physical_labels"]
-
-
-def _turbine(turbine):
-    if isinstance(turbine, (str, Path)):
-        from wtsim.model.turbine import load_turbine
-        return load_turbine(turbine)
-    return turbine
 
 
 def physical_labels(pm, nr):
@@ -60,14 +52,14 @@ def modal_table(turbine, rpm: float = 0.0, pitch_deg: float = 0.0, generator: st
                 n_tower_elements: int = 15, reduced: bool = True, n_blade_modes: int = 20,
                 n_tower_modes: int = 16, azimuth_deg: float = 0.0, max_frequency_hz: float = 10.0):
     """Modes with their energy shares: list of (name, frequency_hz, damping_ratio, shares)."""
-    tb = _turbine(turbine)
-    sd = structure_from_turbine(tb, n_blade_elements=n_blade_elements, n_tower_elements=n_tower_elements,
+    sd = structure_from_turbine(turbine, n_blade_elements=n_blade_elements, n_tower_elements=n_tower_elements,
                                 generator=generator, yaw=yaw)
     omega = float(rpm) * np.pi / 30.0
     pitch = np.radians(float(pitch_deg))
     loads = None
     if wind_m_s is not None:
-        loads = mean_aero_loads(tb, wind_m_s, omega, pitch, n_blade_elements, layout=tb.process.aero.layout)
+        loads = mean_aero_loads(turbine, wind_m_s, omega, pitch, n_blade_elements,
+                                layout=turbine.process.aero.layout)
     damp = component_damping(sd)
     pm = assemble(sd, omega, pitch, np.radians(azimuth_deg), loads=loads, damping=damp)
     nr_full = to_fixed_frame(pm)
@@ -87,8 +79,7 @@ def natural_frequencies(turbine, rpm: float = 0.0, pitch_deg: float = 0.0, gener
     """Natural frequencies of the structure: list of (mode_name, frequency_hz, damping_ratio),
     sorted by frequency (modes up to ``max_frequency_hz``, default 10 Hz).
 
-    ``turbine``: a :class:`~wtsim.model.turbine.Turbine` or a name/path for
-    :func:`~wtsim.model.turbine.load_turbine`; ``rpm`` rotor speed; ``pitch_deg``
+    ``turbine``: a :class:`~wtsim.model.turbine.Turbine`; ``rpm`` rotor speed; ``pitch_deg``
     collective pitch; ``generator`` ``"locked"`` or ``"free"``.  Options: ``wind_m_s``
     (geometric stiffness of the mean aerodynamic loads), ``yaw`` (``"spring"``/``"locked"``),
     ``n_blade_elements`` (N), ``n_tower_elements`` (M), ``reduced`` (default True: analyse

@@ -64,78 +64,10 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg import eigh, expm
 
-from wtsim.dynamics.structure.components import StructureData
+from wtsim.dynamics.structure.assembly import ROT, point_kinematics
 
-__all__ = ["component_damping", "component_modes", "ReductionBasis", "reduction_basis", "reduce_model",
+__all__ = ["component_modes", "ReductionBasis", "reduction_basis", "reduce_model",
            "StateSpace", "state_space", "discretise_zoh", "modal_analysis", "name_modes"]
-
-ZETA_CAP = 0.2
-
-
-# ------------------------------------------------------------------ component damping
-def _family_damping(freqs, fam, refs):
-    """zeta per mode: deck values for the first modes of a family, then stiffness-proportional."""
-    zeta = np.zeros(freqs.size)
-    count = {}
-    last = {}
-    for i in np.argsort(freqs):
-        f = fam[i]
-        k = count.get(f, 0)
-        vals = refs.get(f, refs.get("default"))
-        if k < len(vals):
-            zeta[i] = vals[k]
-            last[f] = (vals[k], freqs[i])
-        else:
-            z0, f0 = last.get(f, (vals[-1], freqs[i]))
-            zeta[i] = min(z0 * freqs[i] / f0, ZETA_CAP)
-        count[f] = k + 1
-    return zeta
-
-
-def component_damping(sd: StructureData) -> dict:
-    """Structural damping matrices of the clamped blade (joint DOFs of one blade) and of the
-    clamped tower without top mass (tower joint DOFs), from the deck's modal damping ratios
-    (see :mod:`.components`): C = M Phi diag(2 zeta_k omega_k) Phi^T M."""
-    from wtsim.dynamics.structure.assembly import build_topology, point_kinematics
-
-    topo = build_topology(sd, 0.0, 0.0)
-    out = {}
-    A, _, _, _ = point_kinematics(topo, 0.0, sd.drivetrain.gearbox_ratio)
-    for comp in ("blade", "tower"):
-        if comp == "blade":
-            ids = topo.idx["blade"][0].ravel()
-            sel = np.flatnonzero(topo.pt_blade == 0)
-            grp = [topo.group[i] for i in ids]
-            fam = np.array(["flap" if g.startswith("flap") else "edge" if g.startswith("edge") else "torsion"
-                            for g in grp])
-            refs = {"flap": list(sd.blade.zeta_flap), "edge": [sd.blade.zeta_edge],
-                    "torsion": [sd.blade.zeta_edge]}
-        else:
-            ids = topo.idx["tower"].ravel()
-            sel = np.array([k for k in range(len(topo.pt_mass))
-                            if topo.pt_body[k] >= 0 and topo.frame[topo.pt_body[k]] == 0
-                            and topo.group[topo.pt_body[k]].startswith("tower")
-                            and topo.pt_role[k] == "mass"], dtype=np.int64)
-            grp = [topo.group[i] for i in ids]
-            fam = np.array(["fa" if "_fa_" in g else "ss" for g in grp])
-            refs = {"fa": list(sd.tower.zeta_fa), "ss": list(sd.tower.zeta_ss)}
-        a = A[sel][:, :, ids].reshape(-1, ids.size)
-        m3 = np.repeat(topo.pt_mass[sel], 3)
-        M = a.T @ (m3[:, None] * a)
-        K = np.diag(topo.k_spring[ids])
-        w2, phi = eigh(K, M)
-        w = np.sqrt(np.maximum(w2, 0.0))
-        energy = (K.diagonal()[:, None] * phi ** 2)
-        fams = sorted(set(fam))
-        shares = np.array([energy[fam == f].sum(axis=0) for f in fams])
-        mode_fam = np.array([fams[i] for i in np.argmax(shares, axis=0)])
-        zeta = _family_damping(w, mode_fam, refs)
-        Mp = M @ phi
-        out[comp] = Mp @ np.diag(2 * zeta * w) @ Mp.T
-        out[comp + "_freq_hz"] = w / (2 * np.pi)
-        out[comp + "_zeta"] = zeta
-        out[comp + "_family"] = mode_fam
-    return out
 
 
 # ------------------------------------------------------------------ reduction
@@ -167,8 +99,6 @@ def tower_craig_bampton(pm, n_modes: int):
     ``n_modes - 4`` fixed-interface modes (base and top clamped) of the tower alone, returned as
     the Ritz modes of the tower with the nacelle and rotor attached rigidly (same subspace,
     mass-orthonormal coordinates): (modes, Hz)."""
-    from wtsim.dynamics.structure.assembly import ROT, point_kinematics
-
     topo = pm.topo
     ids = np.array([i for i, g in enumerate(pm.dof_group) if g.startswith("tower")], dtype=np.int64)
     full_ids = pm.free[ids]

@@ -688,7 +688,8 @@ class LinearStructure(Block):
                      initial_pitch: float = 0.0, initial_azimuth: float = 0.0,
                      selection: str = "continuous", connect: dict | None = None,
                      working_points: WorkingPointSet | None = None, **build) -> "LinearStructure":
-        """A block for ``turbine``; ``build`` options go to :func:`.working_points.build_working_points`."""
+        """A block for ``turbine`` on ``working_points``, or on the set that ``build`` options (``points``,
+        the working points, among them) make with :func:`.working_points.build_working_points`."""
         wps = working_points or build_working_points(turbine, **build)
         if initial_rotor_speed is None:
             op = turbine.process.operation
@@ -699,13 +700,11 @@ class LinearStructure(Block):
 
 
 # ------------------------------------------------------------------ benchmark
-def bench_structure_update(n: int = 20000, turbine: str = "nrel5mw", wps: WorkingPointSet | None = None) -> float:
-    """Microseconds per step of :class:`LinearStructure` (output kernel + update kernel: demodulation,
-    two reduced fixed-frame models, blending, remodulation), NREL 5-MW near rated."""
-    from wtsim.model.turbine import load_turbine
-
-    tb = load_turbine(turbine)
-    blk = LinearStructure.from_turbine(tb, working_points=wps, initial_rotor_speed=1.1)
+def bench_structure_update(wps: WorkingPointSet, n: int = 20000) -> float:
+    """Microseconds per step of :class:`LinearStructure` on the working-point set ``wps`` (output
+    kernel + update kernel: demodulation, two reduced fixed-frame models, blending,
+    remodulation) near rated (1.1 rad/s)."""
+    blk = LinearStructure("structure", LinearStructureParams(working_points=wps, initial_rotor_speed_rad_s=1.1))
     p = blk.pack_params()
     x = blk.initial_state()
     i = int(x[1])

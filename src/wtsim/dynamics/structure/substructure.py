@@ -56,6 +56,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wtsim.dynamics.structure.components import TowerComponent, _f, element_springs, lumped_mass, tower_layout
+
 __all__ = ["SubstructureComponent", "pile_layout", "build_support_structure"]
 
 
@@ -146,9 +148,6 @@ def build_support_structure(ed: dict, tw: dict, spec, n_tower_elements: int = 15
     """(TowerComponent of the chain mudline -> tower top, SubstructureComponent) from the
     ElastoDyn main and tower data and a substructure spec (the process file's
     ``substructure`` section; see :class:`wtsim.model.process.SubstructureSpec`)."""
-    from wtsim.dynamics.structure.components import (TowerComponent, _f, element_springs, lumped_mass,
-                                                      tower_layout)
-
     d = float(_spec(spec, "water_depth_m"))
     h_tb = float(_spec(spec, "tower_base_elevation_m"))
     D = float(_spec(spec, "pile_diameter_m"))

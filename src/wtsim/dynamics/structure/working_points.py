@@ -15,12 +15,14 @@ pitch-to-feather turbine moves along a one-dimensional path in the
   W_l+m -> W_l+m+1 is by pitch).
 
 Each working point is a triple (mean wind, rotor speed, pitch) on the steady
-operating schedule of :func:`wtsim.model.operating_point.steady_operating_point`;
-its model is built by :mod:`.assembly` (mean loads from the steady BEM,
-equilibrium, linearisation), :mod:`.reduction` (common Craig-Bampton basis,
-state space, zero-order hold at the step, eq. 4.22) and :mod:`.mbc`; stored are
-F, Gamma, C, D, the mean inputs and outputs in multi-blade coordinates and the
-state deviations to the neighbours (eq. 4.23):
+operating schedule of the turbine (:func:`schedule_working_points`; the caller passes the
+schedule, wind speed -> operating point, and the plant's default set is
+:func:`wtsim.model.derive.default_working_points`); its model is built by
+:mod:`.assembly` (mean loads from the steady BEM, equilibrium, linearisation),
+:mod:`.reduction` (common Craig-Bampton basis, state space, zero-order hold at the
+step, eq. 4.22) and :mod:`.mbc`; stored are F, Gamma, C, D, the mean inputs and
+outputs in multi-blade coordinates and the state deviations to the neighbours
+(eq. 4.23):
 
     q^W_i_(i-1,i):  0 = A q + B (eps^W_(i-1) - eps^W_i),  C_c q = ybar_c^W_(i-1) - ybar_c^W_i
 
@@ -78,15 +80,16 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from wtsim.dynamics.structure.assembly import aero_load_matrix, assemble, equilibrium, mean_aero_loads
-from wtsim.dynamics.structure.components import StructureData, structure_from_turbine
+from wtsim.dynamics.structure.assembly import (aero_load_matrix, assemble, component_damping, equilibrium,
+                                              mean_aero_loads)
+from wtsim.dynamics.structure.components import StructureData
+from wtsim.dynamics.structure.from_deck import structure_from_turbine
 from wtsim.dynamics.structure.mbc import blade_triples, to_fixed_frame
-from wtsim.dynamics.structure.reduction import (component_damping, discretise_zoh, reduce_model,
-                                                reduction_basis, state_space)
+from wtsim.dynamics.structure.reduction import discretise_zoh, reduce_model, reduction_basis, state_space
 
-__all__ = ["WorkingPoint", "WorkingPointSet", "default_working_points", "build_working_points", "linearize",
-           "load_or_build_working_points", "schedule_coordinate", "schedule_pair", "reinitialise",
-           "cache_dir", "HELD_OUTPUTS", "VERSION"]
+__all__ = ["WorkingPoint", "WorkingPointSet", "schedule_working_points", "build_working_points",
+           "write_working_points", "load_or_build_working_points", "schedule_coordinate", "schedule_pair",
+           "reinitialise", "cache_dir", "HELD_OUTPUTS", "VERSION"]
 
 VERSION = "sds-2"
 HELD_OUTPUTS = ("tower_top_acc_fa", "tower_top_acc_ss", "tower_elem_acc_fa", "tower_elem_acc_ss")
@@ -108,22 +111,22 @@ def cache_dir() -> Path:
 
 
 # ------------------------------------------------------------------ the grid
-def default_working_points(turbine, startup_pitch_deg=(90.0, 60.0, 35.0, 15.0, 5.0), n_partial: int = 5,
-                           full_winds_m_s=(12.0, 13.5, 15.0, 17.0, 19.0, 21.5, 25.0)) -> list[WorkingPoint]:
+def schedule_working_points(steady, cut_in_wind_m_s: float, cut_out_wind_m_s: float,
+                            startup_pitch_deg=(90.0, 60.0, 35.0, 15.0, 5.0), n_partial: int = 5,
+                            full_winds_m_s=(12.0, 13.5, 15.0, 17.0, 19.0, 21.5, 25.0)) -> list[WorkingPoint]:
     """Start-up (pitch at standstill), partial-load (rotor speed) and full-load (pitch) points on the
-    steady operating schedule of the turbine."""
-    from wtsim.model.operating_point import steady_operating_point
-
-    op = turbine.process.operation
-    winds = np.arange(max(op.cut_in_wind_m_s, 2.0), op.cut_out_wind_m_s + 1e-9, 0.1)
-    ops = [steady_operating_point(turbine, u) for u in winds]
+    steady operating schedule ``steady``: a callable mean wind [m/s] -> operating point (with
+    ``rotor_speed_rad_s`` and ``pitch_rad``), sampled every 0.1 m/s between the cut-in (at least
+    2 m/s) and the cut-out wind speed."""
+    winds = np.arange(max(cut_in_wind_m_s, 2.0), cut_out_wind_m_s + 1e-9, 0.1)
+    ops = [steady(u) for u in winds]
     om = np.array([o.rotor_speed_rad_s for o in ops])
     th = np.array([o.pitch_rad for o in ops])
     fine = float(th[0])
     w_min, w_rat = float(om.min()), float(om.max())
-    pts = [WorkingPoint(float(op.cut_in_wind_m_s), 0.0, float(np.radians(p)), "startup")
+    pts = [WorkingPoint(float(cut_in_wind_m_s), 0.0, float(np.radians(p)), "startup")
            for p in sorted(startup_pitch_deg, reverse=True) if np.radians(p) > fine + 1e-6]
-    pts.append(WorkingPoint(float(op.cut_in_wind_m_s), 0.0, fine, "startup"))
+    pts.append(WorkingPoint(float(cut_in_wind_m_s), 0.0, fine, "startup"))
     reg2 = (th <= fine + 1e-9)
     u_lo = float(winds[reg2 & (om <= w_min + 1e-9)].max())          # end of the minimum-speed plateau
     u_hi = float(winds[reg2].max())                                  # rated wind at fine pitch
@@ -136,12 +139,12 @@ def default_working_points(turbine, startup_pitch_deg=(90.0, 60.0, 35.0, 15.0, 5
         else:
             sel = reg2 & (om > w_min + 1e-9) & (om < w_rat - 1e-9)
             u = float(np.interp(w, om[sel], winds[sel]))
-        o = steady_operating_point(turbine, u)
+        o = steady(u)
         pts.append(WorkingPoint(u, float(w if k else w_min), float(o.pitch_rad), "partial"))
     last = pts[-1]
     pts[-1] = WorkingPoint(last.wind_m_s, w_rat, fine, "partial")
     for u in full_winds_m_s:
-        o = steady_operating_point(turbine, u)
+        o = steady(u)
         if o.pitch_rad > pts[-1].pitch_rad + 1e-4:
             pts.append(WorkingPoint(float(u), w_rat, float(o.pitch_rad), "full"))
     return pts
@@ -226,11 +229,8 @@ class WorkingPointSet:
                        [str(s) for s in z["state_names"]], int(c[0]), int(c[1]), int(c[2]), meta)
 
 
-_SOURCES = ("dynamics/structure/components.py", "dynamics/structure/substructure.py",
-            "dynamics/structure/assembly.py", "dynamics/structure/mbc.py",
-            "dynamics/structure/reduction.py", "dynamics/structure/working_points.py",
-            "dynamics/aero/bem.py", "dynamics/aero/bem_block.py", "dynamics/aero/blade.py",
-            "dynamics/aero/airfoils.py", "model/operating_point.py")
+#: the packages whose source builds the set: the structure, the BEM equilibria and the numerics
+_SOURCE_DIRS = ("dynamics/structure", "dynamics/aero", "numerics")
 
 
 def _hash(sd, turbine, points, options) -> str:
@@ -248,9 +248,9 @@ def _hash(sd, turbine, points, options) -> str:
         h.update(p.regime.encode())
     h.update(repr(sorted(options.items())).encode())
     root = Path(__file__).resolve().parents[2]
-    for rel in _SOURCES:
-        f = root / rel
-        if f.is_file():
+    for rel in _SOURCE_DIRS:
+        for f in sorted((root / rel).glob("*.py")):
+            h.update(f.name.encode())
             h.update(f.read_bytes())
     return h.hexdigest()[:24]
 
@@ -263,7 +263,7 @@ def _steady_deviation(A, B, c_speed, d_eps, d_omega):
     return q
 
 
-def build_working_points(turbine, points: list | None = None, dt: float | None = None, *,
+def build_working_points(turbine, points: list, dt: float | None = None, *,
                          n_blade_modes: int = 6, n_tower_modes: int = 6, n_blade_elements: int = 14,
                          n_tower_elements: int = 15, generator: str = "free", yaw: str = "spring",
                          torque_source: str = "elements", cache: bool = True, verbose: bool = False,
@@ -271,7 +271,7 @@ def build_working_points(turbine, points: list | None = None, dt: float | None =
                          blade_torsion: str = "beamdyn") -> WorkingPointSet:
     """Build (or load from the cache) the working-point set of ``turbine``.
 
-    ``points``: list of :class:`WorkingPoint` (default :func:`default_working_points`), ordered
+    ``points``: list of :class:`WorkingPoint` (e.g. :func:`schedule_working_points`), ordered
     start-up (pitch decreasing at standstill), partial load (rotor speed increasing), full load
     (pitch increasing).  ``dt``: discretisation step (default the process file's step)."""
     t0 = time.perf_counter()
@@ -280,7 +280,7 @@ def build_working_points(turbine, points: list | None = None, dt: float | None =
     sd = structure or structure_from_turbine(turbine, n_blade_elements=n_blade_elements,
                                              n_tower_elements=n_tower_elements, generator=generator, yaw=yaw,
                                              blade_torsion=blade_torsion)
-    pts = list(points) if points is not None else default_working_points(turbine)
+    pts = list(points)
     _check_chain(pts)
     ua = turbine.process.aero.unsteady_airfoil_flag()     # mean loads as the closed loop's BEM makes them
     layout = turbine.process.aero.layout
@@ -403,9 +403,9 @@ def build_working_points(turbine, points: list | None = None, dt: float | None =
     return wps
 
 
-def load_or_build_working_points(turbine, **kw) -> WorkingPointSet:
+def load_or_build_working_points(turbine, points: list, **kw) -> WorkingPointSet:
     """Alias of :func:`build_working_points` (which loads from the cache when it can)."""
-    return build_working_points(turbine, **kw)
+    return build_working_points(turbine, points, **kw)
 
 
 def _collective(v: np.ndarray, triples) -> np.ndarray:
@@ -535,18 +535,13 @@ def reinitialise(i_old, i_new, q_dn, q_up, dev_dn, dev_up):
 
 
 # ------------------------------------------------------------------ wtsim linearize
-def linearize(turbine, out_dir, **options) -> tuple[WorkingPointSet, Path]:
-    """Build the working-point set of ``turbine`` and write it to ``out_dir``:
-    ``working_points.npz`` (loadable with :meth:`WorkingPointSet.load`) and
-    ``working_points.csv`` (one row per point: regime, wind, rotor speed, pitch and the mean
-    TTDspFA, OoPDefl, RootMyc, TwrBsMyt and LSShftTq of the equilibrium).  ``options`` go to
-    :func:`build_working_points`.  Returns the set and the ``.npz`` path."""
+def write_working_points(wps: WorkingPointSet, out_dir) -> Path:
+    """Write ``wps`` to ``out_dir``: ``working_points.npz`` (loadable with
+    :meth:`WorkingPointSet.load`) and ``working_points.csv`` (one row per point: regime, wind,
+    rotor speed, pitch and the mean TTDspFA, OoPDefl, RootMyc, TwrBsMyt and LSShftTq of the
+    equilibrium).  Returns the ``.npz`` path."""
     import csv
 
-    if isinstance(turbine, (str, Path)):
-        from wtsim.model.turbine import load_turbine
-        turbine = load_turbine(turbine)
-    wps = build_working_points(turbine, **options)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     path = wps.save(out / "working_points.npz")
@@ -560,4 +555,4 @@ def linearize(turbine, out_dir, **options) -> tuple[WorkingPointSet, Path]:
             for name, _ in cols:
                 row.append(f"{wps.etabar[i][wps.output_index(name)[0]]:.6g}")
             wr.writerow(row)
-    return wps, path
+    return path

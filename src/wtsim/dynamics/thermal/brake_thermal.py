@@ -40,8 +40,7 @@ from numba import njit
 from pydantic import Field
 
 from wtsim.devices.params import BrakeThermalSpec
-from wtsim.dynamics.thermal.networks import (BuiltNetwork, ThermalNetwork, network_block_update,
-                                             network_state_size)
+from wtsim.numerics.thermal_network import BuiltNetwork, ThermalNetwork, network_block_update, network_state_size
 from wtsim.sim.block import Block, Params, Signal
 
 

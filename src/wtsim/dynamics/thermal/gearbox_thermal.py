@@ -40,8 +40,7 @@ from pydantic import Field
 
 from wtsim.devices.gearbox import derive_gearbox_losses, gearbox_losses
 from wtsim.devices.params import FluidSpec, GearboxLossSpec, GearboxThermalSpec
-from wtsim.dynamics.thermal.networks import (BuiltNetwork, ThermalNetwork, network_block_update,
-                                             network_state_size)
+from wtsim.numerics.thermal_network import BuiltNetwork, ThermalNetwork, network_block_update, network_state_size
 from wtsim.sim.block import Block, Params, Signal
 
 NODES = ["mesh", "oil", "housing", "ssb", "fsb"]

@@ -48,8 +48,7 @@ from pydantic import Field
 
 from wtsim.devices.generator_cooling import GeneratorRatedLosses, generator_rated_losses
 from wtsim.devices.params import FluidSpec, GeneratorLossSpec, GeneratorThermalSpec
-from wtsim.dynamics.thermal.networks import (BuiltNetwork, ThermalNetwork, network_block_update,
-                                             network_state_size)
+from wtsim.numerics.thermal_network import BuiltNetwork, ThermalNetwork, network_block_update, network_state_size
 from wtsim.sim.block import Block, Params, Signal
 
 PH = (1, 2, 3)
