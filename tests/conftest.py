@@ -48,3 +48,10 @@ def nrel5mw_aerodyn_nodes(nrel5mw):
     aerodyn_nodes``): the aerodynamic discretisation of the OpenFAST reference runs."""
     from wtsim.model.turbine import with_process
     return with_process(nrel5mw, "aero", layout="aerodyn_nodes")
+
+
+def make_run(**options):
+    """A validated run from the flat option names of ``wtsim run`` (``tmax``, ``wind``,
+    ``stats_from``, ...; :data:`wtsim.model.run.OPTIONS`), built as the command line builds it."""
+    from wtsim.model.run import run_from_options
+    return run_from_options(options)

@@ -64,7 +64,7 @@ def test_sea_option_runs_the_monopile_and_is_recorded(tmp_path):
                                  "--no-plot"])
     assert r.exit_code == 0, r.output
     s = json.loads((tmp_path / "summary.json").read_text())
-    assert s["sea"] == "6,10" and s["structure"] == "linear"
+    assert s["run"]["sea"] == "6,10" and s["structure"] == "linear"
     ch = s["channels"]
     assert 0.8 < ch["Wave1Elev"]["std"] < 2.2            # Hs 6 m: std(eta) = 1.5 m over a long record
     assert ch["HydroFxi"]["std"] > 1e5 and ch["MudMyt"]["mean"] > ch["TwrBsMyt"]["mean"]

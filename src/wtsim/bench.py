@@ -17,6 +17,7 @@ from pathlib import Path
 
 from wtsim.io.channels import CHANNELS, select
 from wtsim.model.plant import build_plant
+from wtsim.model.run import run_from_options
 from wtsim.model.turbine import load_turbine
 from wtsim.sim.runner import Recorder, Simulation, run_batch
 from wtsim.sim.scheduler import Diagram
@@ -44,16 +45,16 @@ def run_benchmarks(tmax: float = 600.0, turbine: str = "nrel5mw") -> dict:
     out = {"machine": {"python": platform.python_version(), "cpu": platform.processor() or platform.machine(),
                        "cores_used": 1}, "tmax_s": tmax, "configs": {}}
     for name, ctrl, wind, opts in CONFIGS:
-        kw = dict(opts)
-        tbc = load_turbine(kw.pop("turbine")) if "turbine" in kw else tb
+        run = run_from_options({"turbine": turbine, **opts, "controller": ctrl, "wind": wind, "tmax": tmax})
+        tbc = load_turbine(run.turbine) if run.turbine != turbine else tb
         with tempfile.TemporaryDirectory() as tmp:
-            plant = build_plant(tbc, wind, ctrl, run_dir=Path(tmp), tmax=tmax, **kw)
+            plant = build_plant(tbc, run, run_dir=Path(tmp))
             d = Diagram(plant.blocks, plant.dt)
             rec = Recorder(d, select(CHANNELS, d.signals), capacity=4096, keep=False)
             sim = Simulation(d, rec)
             redirect = contextlib.nullcontext()
             if ctrl != "builtin":
-                from wtsim.control.discon import redirect_fd_stdout
+                from wtsim.control.discon_library import redirect_fd_stdout
                 redirect = redirect_fd_stdout(Path(tmp) / "controller.log")
             with redirect:
                 t0 = time.perf_counter()
@@ -79,13 +80,17 @@ def run_benchmarks(tmax: float = 600.0, turbine: str = "nrel5mw") -> dict:
             }
     from wtsim.external.blade_wind import bench_sampling, bench_synthesis
     from wtsim.dynamics.aero.bem_block import bench_aero_update
-    from wtsim.dynamics.electric.dfig import bench_electrical
+    from wtsim.dynamics.electric.dfig_bench import bench_electrical
     from wtsim.dynamics.hydro.morison import bench_hydro_update
     from wtsim.dynamics.structure.structure_block import bench_structure_update
-    out["components"] = {"wind_synthesis_10min_50Hz_6helices": bench_synthesis(),
-                         "wind_sampling_per_step": bench_sampling(),
+    from wtsim.model.derive import working_point_set
+    from wtsim.model.offshore import hydro_blocks
+    nrel5mw = load_turbine("nrel5mw")          # the component figures are the NREL 5-MW's
+    out["components"] = {"wind_synthesis_10min_50Hz_6helices": bench_synthesis(nrel5mw),
+                         "wind_sampling_per_step": bench_sampling(nrel5mw),
                          "dfig_electrical": bench_electrical(),
-                         "bem_aero_update_us": bench_aero_update(),
-                         "structure_update_us": bench_structure_update(),
-                         "waves_morison_update_us": bench_hydro_update()}
+                         "bem_aero_update_us": bench_aero_update(nrel5mw),
+                         "structure_update_us": bench_structure_update(working_point_set(nrel5mw)),
+                         "waves_morison_update_us": bench_hydro_update(
+                             *hydro_blocks(load_turbine("nrel5mw_monopile"), "6,10", 0.01, 600.0))}
     return out

@@ -30,41 +30,16 @@ def _fail(msg: str, code: int) -> None:
     raise typer.Exit(code)
 
 
-@app.command()
-def run(
-    scenario: Optional[Path] = typer.Argument(None, help="scenario file (YAML); its values replace the options below"),
-    turbine: str = typer.Option("nrel5mw", help="turbine name, directory with process.yaml, or process file"),
-    controller: str = typer.Option("rosco", help="builtin | rosco | LIB.so:PARAMFILE | udp://HOST:PORT"),
-    wind: str = typer.Option("step:8,14@60", help=(
-        "11.4 | step:8,14@60 | file.wnd | turbulent:MEAN,CLASS[,seed=N][,model=ntm|etm|ewm]"
-        "[,scales=iec_ed3|iec_ed2|report] | file.bts | eog:V[,IB][@T0] | edc+:V[@T0] | ecd-:V[@T0] | "
-        "ews-v+:V[@T0] | ramp:U0,U1@T0,T1")),
-    shear: Optional[float] = typer.Option(None, help="power-law shear exponent (reference height = hub height)"),
-    yaw_error: float = typer.Option(0.0, help="steady wind direction relative to the rotor axis [deg]"),
-    turbulence: Optional[str] = typer.Option(None, help="IEC turbulence category A+/A/B/C: --wind 16 --turbulence B "
-                                             "is --wind turbulent:16,B"),
-    tmax: float = typer.Option(120.0, min=0.0, help="simulated time [s]"),
-    out: Path = typer.Option(Path("runs/latest"), help="output folder"),
-    seed: int = typer.Option(0, help="seed of every random source"),
-    stats_from: Optional[float] = typer.Option(None, help="statistics over t >= this [s]; default tmax/2"),
-    controller_dt: Optional[float] = typer.Option(None, help="controller interval [s]; default the base step"),
-    dt_out: Optional[float] = typer.Option(None, help="output interval [s]; default the base step"),
-    plot: bool = typer.Option(True, help="write plot.png of the main channels"),
-    realtime: bool = typer.Option(False, help="pace simulated time to wall-clock time"),
-    on_overrun: str = typer.Option("warn", help="real-time overrun policy: warn | stop"),
-    allow_remote: bool = typer.Option(False, help="allow binding a network bridge to a non-loopback address"),
-    modbus: Optional[str] = typer.Option(None, help="serve a Modbus TCP server at HOST:PORT (e.g. 127.0.0.1:5020)"),
-    generator: Optional[str] = typer.Option(None, help="torque_lag | dfig | dfig_reduced (default: process file)"),
-    grid: Optional[str] = typer.Option(None, help="grid events (DFIG): 'dip:0.33,0.2@5 freq:49.5,2@10 phase:10@3'"),
-    aero: Optional[str] = typer.Option(None, help="rotor_effective | bem (default: process file)"),
-    structure: Optional[str] = typer.Option(None, help="rigid | linear: flexible blades, tower and drive train "
-                                            "(report 4.1; default: process file)"),
-    sea: Optional[str] = typer.Option(None, help="sea state (offshore turbine): HS,TP[,DIR][,KEY=VALUE...] | "
-                                      "regular:H,T[,DIR] | calm"),
-    devices: bool = typer.Option(False, help="peripheral devices and thermal networks in the plant"),
-    ambient: float = typer.Option(10.0, help="ambient temperature [degC] (with --devices)"),
-) -> None:
-    """Run one closed-loop simulation and write wtsim.out, summary.json and plot.png."""
+def _build_run(options: dict, file: Path | None = None, defaults: dict | None = None):
+    """The validated run of the command: ``file``'s (a scenario, run.yaml or summary.json)
+    or the command's defaults, with the options given on top (:mod:`wtsim.model.run`)."""
+    from wtsim.model.run import read_run_file, run_from_options
+    base = read_run_file(file) if file is not None else None
+    return run_from_options(options, base, file, defaults)
+
+
+def _execute(run_desc, out: Path) -> None:
+    """Run, plot, report; the exit code says how the run ended."""
     from wtsim.session import simulate
 
     progress = Progress(TextColumn("[bold]t = {task.completed:7.1f} / {task.total:.0f} s"), BarColumn(),
@@ -72,7 +47,7 @@ def run(
                         transient=False, disable=not err.is_terminal)
     try:
         with progress:
-            task = progress.add_task("run", total=tmax, rtf="")
+            task = progress.add_task("run", total=run_desc.duration_s, rtf="")
 
             def cb(t: float, wall: float, rt=None) -> None:
                 if rt is None:
@@ -84,34 +59,17 @@ def run(
                             f"load {100 * s['cpu_load']:.1f} %")
                 progress.update(task, completed=t, rtf=text)
 
-            if on_overrun not in ("warn", "stop"):
-                raise ConfigError(None, "--on-overrun", f"expected warn or stop, got {on_overrun!r}")
-            if turbulence:
-                try:
-                    wind = f"turbulent:{float(wind):g},{turbulence},seed={seed + 1}"
-                except ValueError:
-                    raise ConfigError(None, "--turbulence", f"needs a steady mean wind (--wind 16), got {wind!r}") from None
-            if scenario is not None:
-                from wtsim.model.scenario import load_scenario
-                from wtsim.session import run_scenario
-                sc = load_scenario(scenario)
-                progress.update(task, total=sc.duration_s)
-                wind = sc.wind.spec
-                res = run_scenario(sc, out, progress=cb, realtime=realtime, on_overrun=on_overrun)
-            else:
-                res = simulate(turbine, controller, wind, tmax, out, stats_from, seed, controller_dt,
-                               progress=cb, dt_out=dt_out, realtime=realtime, on_overrun=on_overrun,
-                               allow_remote=allow_remote, modbus=modbus, shear_exp=shear,
-                               yaw_error_deg=yaw_error, grid=grid, generator=generator, aero=aero,
-                               devices=devices, ambient_temperature_c=ambient, structure=structure, sea=sea)
+            res = simulate(run_desc, out, progress=cb)
     except (ConfigError, WiringError) as e:
         _fail(str(e), 2)
     except ControllerError as e:
         _fail(str(e), 1)
+    plot = run_desc.output.plot
     if plot and res.data.shape[0] > 1:
         from wtsim.io.plots import plot_main_channels
         plot_main_channels(res.names, res.units, res.data, res.out_dir / "plot.png",
-                           title=f"{res.summary.get('turbine')} - {res.summary.get('controller')} - wind {wind}")
+                           title=f"{res.summary.get('turbine')} - {res.summary.get('controller')} - "
+                                 f"wind {run_desc.wind.spec}")
     s = res.summary
     print(f"{s['status']}: {res.sim_time_s:.2f} s simulated in {res.wall_time_s:.2f} s "
           f"({s['real_time_factor']:.0f}x real time; controller {res.controller_time_s:.2f} s)")
@@ -130,28 +88,101 @@ def run(
               f"(outputs up to there written to {res.out_file})", 1)
 
 
+_WIND_HELP = ("11.4 | step:8,14@60 | file.wnd | turbulent:MEAN,CLASS[,seed=N][,model=ntm|etm|ewm]"
+              "[,scales=iec_ed3|iec_ed2|report] | file.bts | eog:V[,IB][@T0] | edc+:V[@T0] | ecd-:V[@T0] | "
+              "ews-v+:V[@T0] | ramp:U0,U1@T0,T1")
+
+
+@app.command()
+def run(
+    scenario: Optional[Path] = typer.Argument(None, help="scenario file (YAML); the options given replace "
+                                              "its values"),
+    from_: Optional[Path] = typer.Option(None, "--from", help="repeat a run: its summary.json or run.yaml "
+                                         "(the options given replace its values)"),
+    turbine: Optional[str] = typer.Option(None, help="turbine name, directory with process.yaml, or process "
+                                          "file [default: nrel5mw]"),
+    controller: Optional[str] = typer.Option(None, help="builtin | rosco | LIB.so:PARAMFILE | udp://HOST:PORT "
+                                             "[default: rosco]"),
+    wind: Optional[str] = typer.Option(None, help=_WIND_HELP + " [default: step:8,14@60]"),
+    shear: Optional[float] = typer.Option(None, help="power-law shear exponent (reference height = hub height)"),
+    yaw_error: Optional[float] = typer.Option(None, help="steady wind direction relative to the rotor axis "
+                                              "[deg; default 0]"),
+    turbulence: Optional[str] = typer.Option(None, help="IEC turbulence category A+/A/B/C: --wind 16 --turbulence B "
+                                             "is --wind turbulent:16,B"),
+    tmax: Optional[float] = typer.Option(None, help="simulated time [s; default 120]"),
+    out: Path = typer.Option(Path("runs/latest"), help="output folder"),
+    seed: Optional[int] = typer.Option(None, help="seed of every random source [default: 0]"),
+    stats_from: Optional[float] = typer.Option(None, help="statistics over t >= this [s]; default tmax/2"),
+    controller_dt: Optional[float] = typer.Option(None, help="controller interval [s]; default the base step"),
+    dt_out: Optional[float] = typer.Option(None, help="output interval [s]; default the base step"),
+    plot: Optional[bool] = typer.Option(None, "--plot/--no-plot", help="write plot.png of the main channels "
+                                        "[default: plot]"),
+    realtime: Optional[bool] = typer.Option(None, "--realtime/--no-realtime", help="pace simulated time to "
+                                            "wall-clock time [default: no]"),
+    on_overrun: Optional[str] = typer.Option(None, help="real-time overrun policy: warn | stop [default: warn]"),
+    allow_remote: Optional[bool] = typer.Option(None, "--allow-remote/--no-allow-remote",
+                                                help="allow binding a network bridge to a non-loopback address"),
+    modbus: Optional[str] = typer.Option(None, help="serve a Modbus TCP server at HOST:PORT (e.g. 127.0.0.1:5020)"),
+    generator: Optional[str] = typer.Option(None, help="torque_lag | dfig | dfig_reduced (default: process file)"),
+    grid: Optional[str] = typer.Option(None, help="grid events (DFIG): 'dip:0.33,0.2@5 freq:49.5,2@10 phase:10@3'"),
+    aero: Optional[str] = typer.Option(None, help="rotor_effective | bem (default: process file)"),
+    structure: Optional[str] = typer.Option(None, help="rigid | linear: flexible blades, tower and drive train "
+                                            "(report 4.1; default: process file)"),
+    sea: Optional[str] = typer.Option(None, help="sea state (offshore turbine): HS,TP[,DIR][,KEY=VALUE...] | "
+                                      "regular:H,T[,DIR] | calm"),
+    devices: Optional[bool] = typer.Option(None, "--devices/--no-devices", help="peripheral devices and thermal "
+                                           "networks in the plant [default: no]"),
+    ambient: Optional[float] = typer.Option(None, help="ambient temperature [degC; default 10] (with --devices)"),
+) -> None:
+    """Run one closed-loop simulation and write wtsim.out, summary.json, run.yaml and plot.png."""
+    options = {k: v for k, v in locals().items() if k not in ("scenario", "from_", "out")}
+    if scenario is not None and from_ is not None:
+        _fail("--from: give a scenario file or --from, not both", 2)
+    try:
+        run_desc = _build_run(options, scenario if scenario is not None else from_)
+    except ConfigError as e:
+        _fail(str(e), 2)
+    _execute(run_desc, out)
+
+
+#: ``wtsim serve``: the simulated turbine for controllers in other processes, in real time
+SERVE_DEFAULTS = {"controller": "udp://127.0.0.1:50000", "modbus": "127.0.0.1:5020", "duration_s": 600.0,
+                  "wind": {"spec": "step:8,14@60"}, "realtime": {"enabled": True}}
+
+
 @app.command()
 def serve(
-    turbine: str = typer.Option("nrel5mw", help="turbine name, directory with process.yaml, or process file"),
-    controller: str = typer.Option("udp://127.0.0.1:50000",
-                                   help="feedback controller: udp://HOST:PORT bridge (default), rosco, builtin, LIB:PARAM"),
-    modbus: Optional[str] = typer.Option("127.0.0.1:5020", help="Modbus TCP server HOST:PORT for a PLC ('' for none)"),
-    wind: str = typer.Option("step:8,14@60", help="11.4 | step:8,14@60 | file.wnd"),
-    tmax: float = typer.Option(600.0, min=0.0, help="simulated time [s]"),
+    turbine: Optional[str] = typer.Option(None, help="turbine name, directory with process.yaml, or process "
+                                          "file [default: nrel5mw]"),
+    controller: Optional[str] = typer.Option(None, help="feedback controller: udp://HOST:PORT bridge "
+                                             "[default: udp://127.0.0.1:50000], rosco, builtin, LIB:PARAM"),
+    modbus: Optional[str] = typer.Option(None, help="Modbus TCP server HOST:PORT for a PLC ('' for none) "
+                                         "[default: 127.0.0.1:5020]"),
+    wind: Optional[str] = typer.Option(None, help=_WIND_HELP + " [default: step:8,14@60]"),
+    tmax: Optional[float] = typer.Option(None, help="simulated time [s; default 600]"),
     out: Path = typer.Option(Path("runs/serve"), help="output folder"),
-    realtime: bool = typer.Option(True, help="pace to wall-clock time (as a controller on a PLC expects)"),
+    realtime: Optional[bool] = typer.Option(None, "--realtime/--no-realtime", help="pace to wall-clock time "
+                                            "(as a controller on a PLC expects) [default: realtime]"),
     controller_dt: Optional[float] = typer.Option(None, help="controller interval [s]"),
-    allow_remote: bool = typer.Option(False, help="allow binding to a non-loopback address"),
+    allow_remote: Optional[bool] = typer.Option(None, "--allow-remote/--no-allow-remote",
+                                                help="allow binding to a non-loopback address"),
+    devices: Optional[bool] = typer.Option(None, "--devices/--no-devices", help="peripheral devices and thermal "
+                                           "networks in the plant (their registers on the Modbus server)"),
+    plot: Optional[bool] = typer.Option(None, "--plot/--no-plot", help="write plot.png of the main channels "
+                                        "[default: plot]"),
 ) -> None:
     """Serve the simulated turbine to controllers in other processes or on a PLC:
     the UDP lockstep bridge for the feedback controller and a Modbus TCP server for
     supervisory logic, in real time by default."""
-    run(scenario=None, turbine=turbine, controller=controller, wind=wind, shear=None, yaw_error=0.0,
-        turbulence=None,
-        tmax=tmax, out=out, seed=0,
-        stats_from=None, controller_dt=controller_dt, dt_out=None, plot=True, realtime=realtime,
-        on_overrun="warn", allow_remote=allow_remote, modbus=modbus or None, generator=None, grid=None,
-        aero=None, devices=False, ambient=10.0)
+    options = {k: v for k, v in locals().items() if k != "out"}
+    defaults = dict(SERVE_DEFAULTS)
+    if modbus == "":                 # no Modbus server
+        defaults["modbus"], options["modbus"] = None, None
+    try:
+        run_desc = _build_run(options, defaults=defaults)
+    except ConfigError as e:
+        _fail(str(e), 2)
+    _execute(run_desc, out)
 
 
 @app.command()
@@ -167,9 +198,12 @@ def wind(
 ) -> None:
     """Write blade-effective wind signals (CSV) and realised-vs-design spectra (PNG)."""
     from wtsim.external.wind_report import write_wind_report
+    from wtsim.model.operating_point import nominal_rotor_speed
     from wtsim.model.turbine import load_turbine
     try:
-        res = write_wind_report(load_turbine(turbine), mean, turb_class, rpm, tmax, seed, out, scales=scales)
+        tb = load_turbine(turbine)
+        res = write_wind_report(tb, mean, turb_class, rpm, tmax, seed, out, scales=scales,
+                                rotor_speed=nominal_rotor_speed(tb))
     except (ConfigError, ValueError) as e:
         _fail(str(e), 2)
     print(json.dumps({k: (str(v) if isinstance(v, Path) else v) for k, v in res.items()}, indent=2, default=str))
@@ -225,7 +259,7 @@ def linearize(
     out: Path = typer.Option(Path("runs/linear"), help="output folder"),
 ) -> None:
     """Build (or load from the cache) the structural working-point set and write it out."""
-    from wtsim.dynamics.structure.working_points import linearize as build
+    from wtsim.model.derive import linearize as build
     from wtsim.model.turbine import load_turbine
     try:
         wps, path = build(load_turbine(turbine), out)

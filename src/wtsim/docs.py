@@ -1,7 +1,7 @@
 """Reference documentation generated from the declarations in the code.
 
 Every quantity is declared once (controller I/O map, DISCON swap records, output
-channels, block signal tables); these pages are rendered from those tables so the
+channels, block signal tables, the run description); these pages are rendered from those tables so the
 documentation cannot drift from the code.  ``python -m wtsim.docs`` rewrites
 ``docs/``; a test fails when a page is stale.
 """
@@ -50,9 +50,11 @@ def _device_plant():
     """The NREL 5-MW plant with the peripheral devices (built-in controller): its blocks
     declare the measured signals, their units and the rates of the blocks involved."""
     from wtsim.model.plant import build_plant
+    from wtsim.model.run import run_from_options
     from wtsim.model.turbine import load_turbine
     turbine = load_turbine("nrel5mw")
-    return turbine, build_plant(turbine, "11.4", "builtin", devices=True)
+    return turbine, build_plant(turbine, run_from_options({"controller": "builtin", "wind": "11.4",
+                                                            "devices": True}))
 
 
 def controller_io_page() -> str:
@@ -228,7 +230,14 @@ def modbus_page() -> str:
     return "\n".join(lines)
 
 
-PAGES = {"controller_io.md": controller_io_page, "channels.md": channels_page, "modbus.md": modbus_page}
+def run_schema_page() -> str:
+    """The JSON schema of a run description (scenario files, ``run.yaml``)."""
+    from wtsim.model.run import run_schema
+    return run_schema()
+
+
+PAGES = {"controller_io.md": controller_io_page, "channels.md": channels_page, "modbus.md": modbus_page,
+         "run_schema.json": run_schema_page}
 
 
 def write_docs(folder: Path) -> list[Path]:

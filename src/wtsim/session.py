@@ -15,11 +15,11 @@ from pathlib import Path
 import numpy as np
 
 from wtsim import __version__
-from wtsim.external.wind import UniformWindParams
 from wtsim.io.channels import CHANNELS, select
 from wtsim.io.outfile import OutFileWriter
 from wtsim.io.summary import channel_stats, write_summary
 from wtsim.model.plant import build_plant
+from wtsim.model.run import Run, write_run_yaml
 from wtsim.model.turbine import Turbine, load_turbine
 from wtsim.sim.profile import block_costs_us
 from wtsim.sim.realtime import OverrunStop, RealtimeStats, run_realtime
@@ -46,38 +46,29 @@ class RunResult:
         return self.data[:, self.names.index(name)]
 
 
-def simulate(turbine: Turbine | str = "nrel5mw", controller: str = "builtin",
-             wind: str | UniformWindParams = "11.4", tmax: float = 120.0,
-             out_dir: str | Path = "runs/latest", stats_from: float | None = None,
-             seed: int = 0, controller_dt: float | None = None, progress=None,
-             dt_out: float | None = None, realtime: bool = False,
-             on_overrun: str = "warn", allow_remote: bool = False, faults=(),
-             commands=(), initial_state: str = "production", modbus: str | None = None,
-             shear_exp: float | None = None, yaw_error_deg: float = 0.0, grid: str | None = None,
-             generator: str | None = None, aero: str | None = None, devices: bool = False,
-             ambient_temperature_c: float = 10.0, structure: str | None = None,
-             sea: str | None = None) -> RunResult:
-    """Run one simulation; see the module docstring.  ``seed`` seeds every random
-    source of the run (none in the deterministic plant of the foundation issue)."""
-    if isinstance(turbine, (str, Path)):
-        turbine = load_turbine(turbine)
+def simulate(run: Run, out_dir: str | Path = "runs/latest", turbine: Turbine | None = None,
+             progress=None) -> RunResult:
+    """Run ``run`` into ``out_dir``; see the module docstring.  ``turbine``: the loaded
+    turbine of ``run.turbine`` when the caller has it (e.g. with a process section
+    replaced), else it is loaded here.  ``run.seed`` seeds every random source."""
+    t_start = time.time()
+    if turbine is None:
+        turbine = load_turbine(run.turbine)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    np.random.seed(seed)  # reserved for stochastic blocks; they take their own Generator
-    plant = build_plant(turbine, wind if isinstance(wind, UniformWindParams) else str(wind), controller, run_dir=out_dir, controller_dt=controller_dt,
-                        allow_remote=allow_remote, faults=faults, seed=seed, commands=commands,
-                        initial_state=initial_state, modbus=modbus, tmax=tmax, shear_exp=shear_exp,
-                        yaw_error_deg=yaw_error_deg, grid=grid, generator=generator, aero=aero,
-                        devices=devices, ambient_temperature_c=ambient_temperature_c, structure=structure,
-                        sea=sea)
+    tmax, realtime = run.duration_s, run.realtime.enabled
+    np.random.seed(run.seed)  # reserved for stochastic blocks; they take their own Generator
+    plant = build_plant(turbine, run, run_dir=out_dir)
     diagram = Diagram(plant.blocks, plant.dt)
     channels = select(CHANNELS, diagram.signals)
+    dt_out = run.output.dt_out_s
     every = 1 if dt_out is None else max(1, int(round(dt_out / plant.dt)))
     out_file = out_dir / "wtsim.out"
     writer = OutFileWriter(out_file, ["Time"] + [c.name for c in channels],
                            ["s"] + [c.unit for c in channels],
                            description=f"wtsim {__version__}: {turbine.process.name}, "
-                                       f"{plant.controller_label}, wind {wind}")
+                                       f"{plant.controller_label}, wind {run.wind.spec}",
+                           generated=f"for run {run.digest()}")
     # small blocks in real time: each write stays far below one step's budget
     # the rows for the summary and the result live in a mapped scratch file, not in RAM
     rows = DiskRows(out_dir, len(channels) + 1, int(round(tmax / plant.dt)) // every + 2)
@@ -88,8 +79,8 @@ def simulate(turbine: Turbine | str = "nrel5mw", controller: str = "builtin",
     status, error = "completed", None
     log = out_dir / "controller.log"
     redirect = contextlib.nullcontext()
-    if controller != "builtin":
-        from wtsim.control.discon import redirect_fd_stdout
+    if run.controller != "builtin":
+        from wtsim.control.discon_library import redirect_fd_stdout
         redirect = redirect_fd_stdout(log)
     t_wall0 = time.perf_counter()
     try:
@@ -104,7 +95,7 @@ def simulate(turbine: Turbine | str = "nrel5mw", controller: str = "builtin",
                         if progress is not None:
                             progress(t, wall, st)
 
-                    rt_stats = run_realtime(sim, tmax, on_overrun, progress=rt_progress)
+                    rt_stats = run_realtime(sim, tmax, run.realtime, progress=rt_progress)
                 else:
                     run_batch(sim, tmax, progress=progress)
             finally:
@@ -127,6 +118,7 @@ def simulate(turbine: Turbine | str = "nrel5mw", controller: str = "builtin",
     names, units = rec.names, rec.units
     sim_t = sim.t
     ctrl_s = float(getattr(plant.controller, "call_time_s", 0.0))
+    stats_from = run.output.stats_from_s
     t_from = (tmax / 2.0) if stats_from is None else float(stats_from)
     summary_extra = {
         "wtsim_version": __version__,
@@ -134,18 +126,15 @@ def simulate(turbine: Turbine | str = "nrel5mw", controller: str = "builtin",
         "error": None if error is None else f"{type(error).__name__}: {error}",
         "turbine": turbine.process.name,
         "controller": plant.controller_label,
-        "wind": str(wind),
-        "shear_exp": shear_exp,
-        "yaw_error_deg": yaw_error_deg,
-        "grid": grid,
-        "generator": generator or turbine.process.generator.model,
+        "run": run.record(),
+        "run_digest": run.digest(),
+        "started": time.strftime("%Y-%m-%dT%H:%M:%S%z", time.localtime(t_start)),
+        "wind": run.wind.spec,
+        "generator": run.generator or turbine.process.generator.model,
         "aero": plant.aero_model,
         "structure": plant.structure_model,
-        "sea": sea,
-        "devices": devices,
-        "seed": seed,
-        "faults": [f.model_dump() for f in faults],
-        "commands": [c.model_dump() for c in commands],
+        "devices": run.devices,
+        "seed": run.seed,
         "dt_s": plant.dt,
         "controller_interval_s": plant.dt * plant.controller.rate,
         "tmax_s": tmax,
@@ -185,21 +174,8 @@ def simulate(turbine: Turbine | str = "nrel5mw", controller: str = "builtin",
         summary_extra["stats_from_s"] = float(data[0, 0])
     summary_file = out_dir / "summary.json"
     write_summary(summary_file, stats, summary_extra)
+    write_run_yaml(run, out_dir / "run.yaml")
     import json
     summary = json.loads(summary_file.read_text())
     return RunResult(out_dir, out_file, summary_file, status, sim_t, wall, ctrl_s,
                      names, units, data, summary, error)
-
-
-def run_scenario(scenario, out_dir: str | Path, progress=None, realtime: bool = False,
-                 on_overrun: str = "warn") -> RunResult:
-    """Run a validated :class:`~wtsim.model.scenario.Scenario`."""
-    sc = scenario
-    return simulate(sc.turbine, sc.controller, sc.wind.spec, sc.duration_s, out_dir,
-                    stats_from=sc.output.stats_from_s, seed=sc.seed, controller_dt=sc.controller_dt_s,
-                    progress=progress, dt_out=sc.output.dt_out_s, realtime=realtime,
-                    on_overrun=on_overrun, faults=sc.faults, commands=sc.commands,
-                    initial_state=sc.initial_state, shear_exp=sc.wind.shear_exp,
-                    yaw_error_deg=sc.wind.yaw_error_deg, aero=sc.aero, generator=sc.generator, grid=sc.grid,
-                    devices=sc.devices, ambient_temperature_c=sc.ambient_temperature_c, structure=sc.structure,
-                    sea=sc.sea)

@@ -10,6 +10,8 @@ import pytest
 from scipy.special import ellipe, ellipk
 
 from wtsim.dynamics.aero import bem as K
+from wtsim.dynamics.aero import bem_induction as KI
+from wtsim.dynamics.aero import bem_steady as KS
 from wtsim.dynamics.aero.airfoils import Polar, aoa_grid, aoa_locate, polar_lookup, resample_polars
 from wtsim.dynamics.aero.bem_block import BEMAero
 
@@ -17,29 +19,29 @@ from wtsim.dynamics.aero.bem_block import BEMAero
 # --------------------------------------------------------------- Prandtl (4.31)
 def test_prandtl_factor_hand_values():
     # tip: B = 3, R = 63 m, s = 50 m, sin(phi) = 0.1 -> f = 3/2 * 13 / 5 = 3.9
-    assert K.prandtl_factor(50.0, 0.1, 63.0, 1.5, 3, True, 0) == pytest.approx(0.987113, abs=1e-6)
-    assert K.prandtl_factor(50.0, 0.1, 63.0, 1.5, 3, True, 0) == pytest.approx(
+    assert KI.prandtl_factor(50.0, 0.1, 63.0, 1.5, 3, True, 0) == pytest.approx(0.987113, abs=1e-6)
+    assert KI.prandtl_factor(50.0, 0.1, 63.0, 1.5, 3, True, 0) == pytest.approx(
         2 / math.pi * math.acos(math.exp(-3.9)), rel=1e-14)
     # hub (AeroDyn/CCBlade form): s = 3 m, R_hub = 1.5 m, sin(phi) = 0.5 -> f = 3/2 * 1.5 / 0.75 = 3
-    assert K.prandtl_factor(3.0, 0.5, 63.0, 1.5, 3, True, 1) == pytest.approx(0.968291, abs=1e-6)
+    assert KI.prandtl_factor(3.0, 0.5, 63.0, 1.5, 3, True, 1) == pytest.approx(0.968291, abs=1e-6)
     # hub as printed in eq. 4.31 (distance over r): f = 3/2 * 1.5 / 1.5 = 1.5
-    assert K.prandtl_factor(3.0, 0.5, 63.0, 1.5, 3, True, 2) == pytest.approx(0.856745, abs=1e-6)
+    assert KI.prandtl_factor(3.0, 0.5, 63.0, 1.5, 3, True, 2) == pytest.approx(0.856745, abs=1e-6)
     # product of both, sign of phi irrelevant, no loss far from the ends
     ft = 2 / math.pi * math.acos(math.exp(-1.5 * (63 - 10) / (10 * 0.05)))
     fh = 2 / math.pi * math.acos(math.exp(-1.5 * (10 - 1.5) / (1.5 * 0.05)))
-    assert K.prandtl_factor(10.0, -0.05, 63.0, 1.5, 3, True, 1) == pytest.approx(ft * fh, rel=1e-14)
-    assert K.prandtl_factor(30.0, 0.3, 63.0, 1.5, 3, False, 0) == 1.0
+    assert KI.prandtl_factor(10.0, -0.05, 63.0, 1.5, 3, True, 1) == pytest.approx(ft * fh, rel=1e-14)
+    assert KI.prandtl_factor(30.0, 0.3, 63.0, 1.5, 3, False, 0) == 1.0
     # at the very tip F vanishes (floored at F_MIN to keep the induction finite)
-    assert K.prandtl_factor(63.0, 0.1, 63.0, 1.5, 3, True, 1) == K.F_MIN
+    assert KI.prandtl_factor(63.0, 0.1, 63.0, 1.5, 3, True, 1) == KI.F_MIN
 
 
 def test_prandtl_derivative_matches_finite_difference():
     for s, sp, hub in ((55.0, 0.12, 1), (4.0, 0.6, 1), (4.0, 0.6, 2), (30.0, 0.2, 1)):
-        F, dF = K.prandtl_factor_d(s, sp, 63.0, 1.5, 3, True, hub)
+        F, dF = KI.prandtl_factor_d(s, sp, 63.0, 1.5, 3, True, hub)
         h = 1e-7
-        fd = (K.prandtl_factor(s, sp + h, 63.0, 1.5, 3, True, hub)
-              - K.prandtl_factor(s, sp - h, 63.0, 1.5, 3, True, hub)) / (2 * h)
-        assert F == pytest.approx(K.prandtl_factor(s, sp, 63.0, 1.5, 3, True, hub), rel=1e-15)
+        fd = (KI.prandtl_factor(s, sp + h, 63.0, 1.5, 3, True, hub)
+              - KI.prandtl_factor(s, sp - h, 63.0, 1.5, 3, True, hub)) / (2 * h)
+        assert F == pytest.approx(KI.prandtl_factor(s, sp, 63.0, 1.5, 3, True, hub), rel=1e-15)
         assert dF == pytest.approx(fd, rel=1e-5, abs=1e-9)
 
 
@@ -90,17 +92,17 @@ def test_polar_grid_lookup_is_exact_for_piecewise_linear_data():
 # ------------------------------------------------------------------- Buhl
 def test_buhl_correction_is_continuous_and_reaches_two():
     for F in (0.5, 0.8, 1.0):
-        lo = K.thrust_coefficient_momentum(0.4 - 1e-9, F)
-        hi = K.thrust_coefficient_momentum(0.4 + 1e-9, F)
+        lo = KI.thrust_coefficient_momentum(0.4 - 1e-9, F)
+        hi = KI.thrust_coefficient_momentum(0.4 + 1e-9, F)
         assert lo == pytest.approx(hi, abs=1e-8)
-        slope_lo = (K.thrust_coefficient_momentum(0.4, F) - K.thrust_coefficient_momentum(0.4 - 1e-6, F)) / 1e-6
-        slope_hi = (K.thrust_coefficient_momentum(0.4 + 1e-6, F) - K.thrust_coefficient_momentum(0.4, F)) / 1e-6
+        slope_lo = (KI.thrust_coefficient_momentum(0.4, F) - KI.thrust_coefficient_momentum(0.4 - 1e-6, F)) / 1e-6
+        slope_hi = (KI.thrust_coefficient_momentum(0.4 + 1e-6, F) - KI.thrust_coefficient_momentum(0.4, F)) / 1e-6
         assert slope_lo == pytest.approx(slope_hi, rel=1e-4)
-        assert K.thrust_coefficient_momentum(1.0 - 1e-12, F) == pytest.approx(2.0, abs=1e-9)
+        assert KI.thrust_coefficient_momentum(1.0 - 1e-12, F) == pytest.approx(2.0, abs=1e-9)
         # the induction from k inverts the relation 4 k F (1 - a)^2 = C_T(a)
         for a in (0.45, 0.6, 0.8, 0.95):
-            k = K.thrust_coefficient_momentum(a, F) / (4 * F * (1 - a) ** 2)
-            assert K.buhl_induction(k, F) == pytest.approx(a, abs=1e-9)
+            k = KI.thrust_coefficient_momentum(a, F) / (4 * F * (1 - a) ** 2)
+            assert KI.buhl_induction(k, F) == pytest.approx(a, abs=1e-9)
 
 
 # ------------------------------------------------------------------- Betz
@@ -126,7 +128,7 @@ def _betz_rotor(n=40, R=50.0, R_hub=1.0, tsr=8.0, U=10.0, alpha_d=np.radians(5.0
 
 def test_betz_limit_for_an_ideal_rotor():
     b = _betz_rotor()
-    out = K.steady_annuli(b["U"], b["om"], 0.0, b["s"], b["s"], b["chord"], b["twist"], b["sigma"], *b["rows"],
+    out = KS.steady_annuli(b["U"], b["om"], 0.0, b["s"], b["s"], b["chord"], b["twist"], b["sigma"], *b["rows"],
                           b["spec"], 1.225, b["R"], b["R_hub"], 0.0, False, 0, True, True, False, True)
     a = out[1]
     assert np.allclose(a, 1.0 / 3.0, atol=1e-8)
@@ -148,14 +150,14 @@ def test_momentum_equals_blade_element_per_annulus(elements, U, tsr, pitch_deg):
     R = el.tip_radius_m
     om = tsr * U / R
     sigma = 3 * el.chord_m / (2 * np.pi * el.s_m)
-    out = K.steady_annuli(U, om, np.radians(pitch_deg), el.s_m, el.radius_m, el.chord_m, el.twist_rad, sigma,
+    out = KS.steady_annuli(U, om, np.radians(pitch_deg), el.s_m, el.radius_m, el.chord_m, el.twist_rad, sigma,
                           el.cl.ravel(), el.cd.ravel(), el.cm.ravel(), el.table.grid.spec, 1.225, R,
                           el.hub_radius_m, el.precone_rad, True, 1, True, True, True, True)
     phi, a, ap, F, flag, fn, fl, alpha, Vx, Vy = out
     assert np.all(np.isfinite(out))
     assert np.all(flag < 5)
     s = el.s_m
-    ct_mom = np.array([K.thrust_coefficient_momentum(ai, Fi) for ai, Fi in zip(a, F)])
+    ct_mom = np.array([KI.thrust_coefficient_momentum(ai, Fi) for ai, Fi in zip(a, F)])
     thrust_mom = 1.225 * np.pi * s * Vx ** 2 * ct_mom          # dT/ds = 1/2 rho Vx^2 2 pi s C_T
     assert np.allclose(3 * fn, thrust_mom, rtol=1e-7, atol=1e-6)
     torque_mom = 1.225 * 4 * np.pi * s * F * Vx * (1 - a) * ap * Vy

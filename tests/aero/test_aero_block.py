@@ -9,6 +9,7 @@ import pydantic
 import pytest
 
 from wtsim.dynamics.aero import bem as K
+from wtsim.dynamics.aero import bem_layout as L
 from wtsim.dynamics.aero.bem_block import BEMAero, BEMAeroParams, BEMAeroPerBlade, bench_aero_update
 from wtsim.dynamics.aero.blade import blade_stations_from_deck, element_layout
 
@@ -187,11 +188,11 @@ def test_quasi_steady_mode(nrel5mw):
     x = blk.initial_state()
     y = np.zeros(blk.n_outputs())
     K.bem_output(0.0, x, u1, y, p)
-    T_first = y[K.Y_THRUST]
+    T_first = y[L.Y_THRUST]
     K.bem_update(0.0, 0.01, x, u1, p, y)
     K.bem_output(0.01, x, u1, y, p)
     # no lag: the new equilibrium at once, and the state is its induction
-    assert y[K.Y_THRUST] == pytest.approx(T_first, rel=1e-12)
+    assert y[L.Y_THRUST] == pytest.approx(T_first, rel=1e-12)
     assert np.allclose(x, K.quasi_steady_induction(np.zeros(14), u1, p))
     dyn = BEMAero.from_turbine(nrel5mw, tilt_rad=0.0, unsteady_airfoil=False)
     assert T_first == pytest.approx(dyn.evaluate(u1)["aero_thrust_n"], rel=1e-3)

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import steady_reference
+from conftest import make_run, steady_reference
 from wtsim.session import simulate
 
 
@@ -14,7 +14,7 @@ from wtsim.session import simulate
 @pytest.mark.parametrize("wind", [8.0, 11.4, 16.0, 20.0])
 def test_bem_steady_states_against_openfast(wind, nrel5mw, tmp_path):
     ref = steady_reference()[wind]
-    r = simulate(nrel5mw, "rosco", str(wind), 150.0, tmp_path, stats_from=100.0, aero="bem")
+    r = simulate(make_run(controller="rosco", wind=str(wind), tmax=150.0, stats_from=100.0, aero="bem"), tmp_path, turbine=nrel5mw)
     ch = r.summary["channels"]
     assert ch["BldPitch1"]["mean"] == pytest.approx(ref["BldPitch1"], abs=0.75)
     assert ch["RotThrust"]["mean"] == pytest.approx(ref["RotThrust"], rel=0.05)
@@ -25,8 +25,7 @@ def test_bem_steady_states_against_openfast(wind, nrel5mw, tmp_path):
 @pytest.mark.slow
 def test_yawed_flow_trends(nrel5mw, tmp_path):
     def run(wind, yaw, name):
-        return simulate(nrel5mw, "rosco", str(wind), 100.0, tmp_path / name, stats_from=60.0,
-                        aero="bem", yaw_error_deg=yaw).summary["channels"]
+        return simulate(make_run(controller="rosco", wind=str(wind), tmax=100.0, stats_from=60.0, aero="bem", yaw_error=yaw), tmp_path / name, turbine=nrel5mw).summary["channels"]
 
     p0 = run(8, 0.0, "a")["GenPwr"]["mean"]
     p30 = run(8, 30.0, "b")["GenPwr"]["mean"]

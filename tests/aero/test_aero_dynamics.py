@@ -7,6 +7,7 @@ import pytest
 from numba import njit
 
 from wtsim.dynamics.aero import bem as K
+from wtsim.dynamics.aero import bem_layout as L
 from wtsim.dynamics.aero.bem_block import BEMAero
 from wtsim.io.channels import Channel
 from wtsim.sim.block import Block, Params, Signal
@@ -149,7 +150,7 @@ def test_time_step_convergence_of_the_induction_ode(nrel5mw):
             u[2] = (om * t) % (2 * np.pi)
             K.bem_output(t, x, u, y, p)
             if abs(t - round(t)) < 1e-9:
-                out.append(y[K.Y_THRUST])
+                out.append(y[L.Y_THRUST])
             K.bem_update(t, dt, x, u, p, y)
         res[dt] = np.array(out)
     span = res[0.0025].max() - res[0.0025].min()

@@ -16,10 +16,10 @@ import yaml
 
 from wtsim.campaign.dlc import write_campaign
 from wtsim.campaign.runner import run_campaign
-from wtsim.model.scenario import load_scenario
+from wtsim.model.run import load_run
 from wtsim.post.report import write_report
 from wtsim.post.stats import damage_equivalent_load
-from wtsim.session import run_scenario
+from wtsim.session import simulate
 
 
 def test_del_matches_hand_rainflow_count():
@@ -58,7 +58,7 @@ def test_local_cluster_campaign_equals_direct_runs_and_resumes(tmp_path):
     res = run_campaign(d, n_workers=2)
     assert sorted(res["completed"]) == sorted(CASES) and not res["failed"]
     for name in CASES:
-        direct = run_scenario(load_scenario(d / "cases" / f"{name}.yaml"), tmp_path / "direct" / name)
+        direct = simulate(load_run(d / "cases" / f"{name}.yaml"), tmp_path / "direct" / name)
         a = json.loads((d / "results" / name / "summary.json").read_text())["channels"]
         b = direct.summary["channels"]
         # equal to round-off (seen: the last digit of one std differed between the worker
@@ -135,9 +135,11 @@ def test_dlc_quick_set_is_valid(tmp_path):
     assert {"1.1", "1.3", "1.4", "1.5", "2.1", "2.3", "3.1", "4.1", "5.1", "6.1", "6.4"} <= dlcs
     assert sum(c["dlc"] == "1.1" for c in man["cases"]) == 6
     from wtsim.external.wind_spec import make_wind_block
+    from wtsim.model.operating_point import nominal_rotor_speed
     from wtsim.model.turbine import load_turbine
     tb = load_turbine("nrel5mw")
     for p in paths:
-        sc = load_scenario(p)
+        sc = load_run(p)
         assert sc.duration_s == 60
-        make_wind_block(tb, sc.wind.spec, sc.duration_s)      # every wind spec builds its block
+        # every wind spec builds its block
+        make_wind_block(tb, sc.wind.spec, sc.duration_s, rotor_speed=nominal_rotor_speed(tb))

@@ -16,22 +16,16 @@ import numpy as np
 import pytest
 
 from wtsim.control import swap
-from wtsim.control.discon import (
-    MEASUREMENT_RECORDS,
-    DisconController,
-    DisconFailure,
+from wtsim.control.discon import DisconController, DisconFailure, DisconProtocolError, check_controller_interval
+from wtsim.control.discon_library import (
     DisconLibrary,
     DisconLoadError,
-    DisconProtocolError,
-    check_controller_interval,
-    measurement_slice,
-    nint,
     prepare_rosco_param_file,
-    quantity,
     redirect_fd_stdout,
     rosco_paths,
     vendored_lib_dirs,
 )
+from wtsim.control.discon_records import MEASUREMENT_RECORDS, measurement_slice, nint, quantity
 from wtsim.control.interface import CMD, MEASUREMENTS, N_CMD, N_MEAS
 from wtsim.errors import ControllerError
 
@@ -579,8 +573,9 @@ ROSCO_SUBPROCESS = r"""
 import sys, numpy as np
 from pathlib import Path
 import scipy.linalg  # loads scipy.libs/libgfortran: same soname as ROSCO's vendored one
-from wtsim.control.discon import DisconController, measurement_slice, prepare_rosco_param_file, \
-    redirect_fd_stdout, rosco_paths
+from wtsim.control.discon import DisconController
+from wtsim.control.discon_library import prepare_rosco_param_file, redirect_fd_stdout, rosco_paths
+from wtsim.control.discon_records import measurement_slice
 from wtsim.control.interface import N_MEAS
 run = Path(sys.argv[1])
 lib, deck = rosco_paths()

@@ -7,6 +7,7 @@ import pytest
 from typer.testing import CliRunner
 
 from test_discon import FAILING_C, NOSYM_C, _compile
+from conftest import make_run
 from wtsim.cli import app
 from wtsim.io.outfile import read_out
 from wtsim.session import simulate
@@ -47,7 +48,7 @@ def clibs(tmp_path_factory):
 def test_controller_warning_is_kept_and_the_run_goes_on(nrel5mw, clibs, param, tmp_path):
     """aviFAIL > 0 from the compiled step: the sample's commands act as usual, the message
     is kept (summary.json ``controller_messages``) and the run completes."""
-    res = simulate(nrel5mw, f"{clibs['warning']}:{param}", "11.4", 0.2, tmp_path / "run", aero="rotor_effective")
+    res = simulate(make_run(controller=f"{clibs['warning']}:{param}", wind="11.4", tmax=0.2, aero="rotor_effective"), tmp_path / "run", turbine=nrel5mw)
     assert res.status == "completed"
     assert res.summary["controller_messages"] == ["t = 0.05 s: test warning at step 5",
                                                   "t = 0.07 s: test warning at step 7"]
@@ -65,7 +66,7 @@ def param(tmp_path):
 
 
 def test_failing_controller_stops_run_and_keeps_outputs(nrel5mw, clibs, param, tmp_path):
-    res = simulate(nrel5mw, f"{clibs['failing']}:{param}", "11.4", 10.0, tmp_path / "run")
+    res = simulate(make_run(controller=f"{clibs['failing']}:{param}", wind="11.4", tmax=10.0), tmp_path / "run", turbine=nrel5mw)
     assert res.status == "failed"
     assert "test failure at t=0.050" in str(res.error)
     names, units, data = read_out(res.out_file)
@@ -76,8 +77,7 @@ def test_failing_controller_stops_run_and_keeps_outputs(nrel5mw, clibs, param, t
 
 
 def test_commands_act_one_step_after_their_sample(nrel5mw, clibs, param, tmp_path):
-    res = simulate(nrel5mw, f"{clibs['clock']}:{param}", "11.4", 0.2, tmp_path / "run",
-                   controller_dt=0.02)
+    res = simulate(make_run(controller=f"{clibs['clock']}:{param}", wind="11.4", tmax=0.2, controller_dt=0.02), tmp_path / "run", turbine=nrel5mw)
     t = res.channel("Time")
     tq_cmd = res.channel("GenTqCom") * 1e3          # kN-m -> N-m
     # row k shows the command held at the start of step k: computed at the last
@@ -88,7 +88,7 @@ def test_commands_act_one_step_after_their_sample(nrel5mw, clibs, param, tmp_pat
 
 
 def test_out_file_loads_with_openfast_io_and_has_channels(nrel5mw, tmp_path):
-    res = simulate(nrel5mw, "builtin", "12", 2.0, tmp_path)
+    res = simulate(make_run(controller="builtin", wind="12", tmax=2.0), tmp_path, turbine=nrel5mw)
     from openfast_io.FAST_output_reader import FASTOutputFile
     f = FASTOutputFile(str(res.out_file))
     df = f.toDataFrame()

@@ -9,6 +9,7 @@ import time
 import numpy as np
 import pytest
 
+from conftest import make_run
 from wtsim.control.modbus import RES_VECTOR, decode, encode, register_table
 from wtsim.session import simulate
 
@@ -38,8 +39,7 @@ def test_plc_reads_speed_and_commands_emergency_stop(nrel5mw, tmp_path):
     box = {}
 
     def run():
-        box["res"] = simulate(nrel5mw, "builtin", "16", 6.0, tmp_path, realtime=True,
-                              modbus=f"127.0.0.1:{port}")
+        box["res"] = simulate(make_run(controller="builtin", wind="16", tmax=6.0, realtime=True, modbus=f"127.0.0.1:{port}"), tmp_path, turbine=nrel5mw)
 
     th = threading.Thread(target=run)
     th.start()
@@ -97,8 +97,7 @@ def test_plc_switches_yaw_brake_pump_off_and_pressure_falls(nrel5mw, tmp_path):
     a_p = addr[("meas_yaw_brake_pressure_pa", 0)]
     port = _free_port()
     box = {}
-    th = threading.Thread(target=lambda: box.update(res=simulate(
-        nrel5mw, "builtin", "11.4", 40.0, tmp_path, realtime=True, devices=True, modbus=f"127.0.0.1:{port}")))
+    th = threading.Thread(target=lambda: box.update(res=simulate(make_run(controller="builtin", wind="11.4", tmax=40.0, realtime=True, devices=True, modbus=f"127.0.0.1:{port}"), tmp_path, turbine=nrel5mw)))
     th.start()
     try:
         client = ModbusTcpClient("127.0.0.1", port=port, timeout=2)

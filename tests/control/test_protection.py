@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from conftest import make_run
 from wtsim.control.protection import DeviceProtection, ProtectionParams, protection_update
 from wtsim.session import simulate
 
@@ -39,8 +40,7 @@ def test_hot_ambient_over_temperature_trip_stops_the_turbine(nrel5mw, tmp_path):
     raw["supervisor"]["max_gbx_oil_temp_c"] = 40.0
     pf = tmp_path / "process.yaml"
     pf.write_text(yaml.safe_dump(raw))
-    r = simulate(load_turbine(pf), "builtin", "11.4", 1800.0, tmp_path / "run", devices=True,
-                 ambient_temperature_c=25.0, dt_out=1.0)
+    r = simulate(make_run(controller="builtin", wind="11.4", tmax=1800.0, devices=True, ambient=25.0, dt_out=1.0), tmp_path / "run", turbine=load_turbine(pf))
     st, trip, oil = r.channel("SupState"), r.channel("SupTrip"), r.channel("GbxOilT")
     i = int(np.argmax(st == 3))
     assert i > 0 and trip[-1] == 3.0

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from conftest import make_run
 from wtsim.control.supervisor import EMERGENCY, NORMAL_STOP, PARKED, PRODUCTION, STARTUP
 from wtsim.model.scenario import Command, Fault
 from wtsim.session import simulate
@@ -18,8 +19,7 @@ def _states(res):
 
 @pytest.mark.parametrize("controller", ["builtin", "rosco"])
 def test_emergency_stop_sequence(controller, nrel5mw, tmp_path):
-    res = simulate(nrel5mw, controller, "16", 90.0, tmp_path,
-                   commands=(Command(at_s=60.0, command="emergency_stop"),))
+    res = simulate(make_run(controller=controller, wind="16", tmax=90.0, commands=(Command(at_s=60.0, command="emergency_stop"),)), tmp_path, turbine=nrel5mw)
     t = res.channel("Time")
     st = _states(res)
     # the feathered rotor (BEM) is braked to standstill and parked within the run
@@ -43,8 +43,7 @@ def test_emergency_stop_sequence(controller, nrel5mw, tmp_path):
 
 
 def test_normal_stop_keeps_generator_until_min_speed(nrel5mw, tmp_path):
-    res = simulate(nrel5mw, "builtin", "16", 80.0, tmp_path,
-                   commands=(Command(at_s=20.0, command="normal_stop"),))
+    res = simulate(make_run(controller="builtin", wind="16", tmax=80.0, commands=(Command(at_s=20.0, command="normal_stop"),)), tmp_path, turbine=nrel5mw)
     t = res.channel("Time")
     assert _states(res)[0] == (pytest.approx(20.01), NORMAL_STOP)
     p = res.channel("BldPitch1")
@@ -60,8 +59,7 @@ def test_normal_stop_keeps_generator_until_min_speed(nrel5mw, tmp_path):
 def test_overspeed_trip(nrel5mw, tmp_path):
     """A generator-speed sensor fault (offset +30 rad/s) makes the supervisor see an
     overspeed: it trips to an emergency stop and latches trip code 1."""
-    res = simulate(nrel5mw, "builtin", "14", 30.0, tmp_path,
-                   faults=(Fault(kind="sensor_offset", at_s=10.0, signal="meas_gen_speed_rad_s", value=30.0),))
+    res = simulate(make_run(controller="builtin", wind="14", tmax=30.0, faults=(Fault(kind="sensor_offset", at_s=10.0, signal="meas_gen_speed_rad_s", value=30.0),)), tmp_path, turbine=nrel5mw)
     assert _states(res) == [(pytest.approx(10.01), EMERGENCY)]
     assert res.channel("SupTrip")[-1] == 1.0
 
@@ -71,8 +69,7 @@ def test_start_up_from_parked(nrel5mw, tmp_path):
     then ``start`` at 5 s: the brake releases, the blades pitch from feather at the start-up
     rate, the rotor accelerates from standstill, and production begins at the generator's
     minimum speed; it ends near the OpenFAST 10 m/s operating point (11.18 rpm, 3206 kW)."""
-    res = simulate(nrel5mw, "rosco", "10", 120.0, tmp_path, initial_state="parked",
-                   commands=(Command(at_s=5.0, command="start"),))
+    res = simulate(make_run(controller="rosco", wind="10", tmax=120.0, initial_state="parked", commands=(Command(at_s=5.0, command="start"),)), tmp_path, turbine=nrel5mw)
     st = _states(res)
     assert st[0] == (pytest.approx(5.01), STARTUP) and st[1][1] == PRODUCTION
     t = res.channel("Time")
@@ -101,10 +98,10 @@ def test_start_up_from_parked(nrel5mw, tmp_path):
 def test_overspeed_trip_with_stuck_blade_scenario(tmp_path):
     """scenarios/overspeed_pitch_stuck.yaml (BEM aerodynamics): trip, stop, brake, park."""
     from conftest import REPO
-    from wtsim.model.scenario import load_scenario
-    from wtsim.session import run_scenario
+    from wtsim.model.run import load_run
+    from wtsim.session import simulate
 
-    res = run_scenario(load_scenario(REPO / "scenarios" / "overspeed_pitch_stuck.yaml"), tmp_path)
+    res = simulate(load_run(REPO / "scenarios" / "overspeed_pitch_stuck.yaml"), tmp_path)
     st = _states(res)
     assert [s for _, s in st] == [EMERGENCY, 0]                 # production -> emergency -> parked
     assert 20.0 < st[0][0] < 23.0 and res.channel("SupTrip")[-1] == 1.0
@@ -128,7 +125,7 @@ def test_low_wind_stop_to_standby_and_automatic_restart(nrel5mw, tmp_path):
     in standby with the brake released; when the filtered wind is back above cut-in (3 m/s)
     it starts up by itself (the code cleared) and produces at 8 m/s."""
     from wtsim.control.supervisor import STANDBY, TRIP_LOW_WIND
-    res = simulate(nrel5mw, "rosco", "step:6,1.5,8@10,150", 400.0, tmp_path)
+    res = simulate(make_run(controller="rosco", wind="step:6,1.5,8@10,150", tmax=400.0), tmp_path, turbine=nrel5mw)
     seq = _codes(res)
     assert [s for _, s, _ in seq] == [NORMAL_STOP, STANDBY, STARTUP, PRODUCTION]
     # filtered wind 1.5 + 4.5 exp(-(t - 10)/30) = 2.5 at t = 10 + 30 ln(4.5), and
@@ -148,7 +145,7 @@ def test_cut_out_stop_and_restart_below_cut_out_minus_hysteresis(nrel5mw, tmp_pa
     the filtered wind to fall below cut-out - 3 m/s (22 m/s), the start-up ramp holds its pitch
     above rated speed so that ROSCO takes over without an overspeed trip."""
     from wtsim.control.supervisor import STANDBY, TRIP_HIGH_WIND
-    res = simulate(nrel5mw, "rosco", "step:20,27,18@10,150", 400.0, tmp_path)
+    res = simulate(make_run(controller="rosco", wind="step:20,27,18@10,150", tmax=400.0), tmp_path, turbine=nrel5mw)
     seq = _codes(res)
     assert [s for _, s, _ in seq] == [NORMAL_STOP, STANDBY, STARTUP, PRODUCTION]
     assert seq[0][2] == TRIP_HIGH_WIND

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 import yaml
 
+from conftest import make_run
 from wtsim.control.interface import N_CMD
 from wtsim.control.supervisor import (EMERGENCY, NORMAL_STOP, PARKED, PRODUCTION, Supervisor,
                                       SupervisorParams, supervisor_update)
@@ -102,7 +103,7 @@ def test_grid_loss_trips_to_an_emergency_stop(nrel5mw, tmp_path):
     the overspeed trip level.  With a process file allowing 0.5 s of zero voltage, the trip
     comes 0.35 s later."""
     from wtsim.model.turbine import find_process_file, load_turbine
-    r = simulate(nrel5mw, "builtin", "14", 40.0, tmp_path / "a", faults=(Fault(kind="grid_loss", at_s=10.0),))
+    r = simulate(make_run(controller="builtin", wind="14", tmax=40.0, faults=(Fault(kind="grid_loss", at_s=10.0),)), tmp_path / "a", turbine=nrel5mw)
     t, st, trip = r.channel("Time"), r.channel("SupState"), r.channel("SupTrip")
     assert np.all(r.channel("GridV")[t < 10.0] == 1.0) and np.all(r.channel("GridV")[t >= 10.0] == 0.0)
     assert np.all(r.channel("GridF") == 50.0)
@@ -122,7 +123,7 @@ def test_grid_loss_trips_to_an_emergency_stop(nrel5mw, tmp_path):
     raw["supervisor"]["grid"] = {"lvrt_curve": [[0.0, 0.0], [0.5, 0.0], [0.5, 0.15], [1.0, 0.15], [3.0, 0.9]]}
     pf = tmp_path / "process.yaml"
     pf.write_text(yaml.safe_dump(raw))
-    r2 = simulate(load_turbine(pf), "builtin", "14", 20.0, tmp_path / "b", faults=(Fault(kind="grid_loss", at_s=10.0),))
+    r2 = simulate(make_run(controller="builtin", wind="14", tmax=20.0, faults=(Fault(kind="grid_loss", at_s=10.0),)), tmp_path / "b", turbine=load_turbine(pf))
     t2, st2 = r2.channel("Time"), r2.channel("SupState")
     assert float(t2[np.argmax(st2 == EMERGENCY)]) == pytest.approx(10.51)
     assert r2.channel("SupTrip")[-1] == 6.0
@@ -137,8 +138,7 @@ def test_converter_trip_trips_to_an_emergency_stop(nrel5mw, tmp_path, generator)
     held by the pitch loop (no overspeed trip either).  With the DFIG the plant models the
     trip as the loss of the converter's grid, so its relays see 0 pu, but the converter's
     own trip comes first."""
-    r = simulate(nrel5mw, "builtin", "14", 40.0, tmp_path, faults=(Fault(kind="converter_trip", at_s=10.0),),
-                 generator=generator)
+    r = simulate(make_run(controller="builtin", wind="14", tmax=40.0, faults=(Fault(kind="converter_trip", at_s=10.0),), generator=generator), tmp_path, turbine=nrel5mw)
     t, st, trip = r.channel("Time"), r.channel("SupState"), r.channel("SupTrip")
     changes = [(float(t[j]), int(st[j])) for j in np.where(np.diff(st) != 0)[0] + 1]
     assert changes[0] == (pytest.approx(10.01), EMERGENCY)

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from conftest import make_run
 from wtsim.control.interface import CMD, N_CMD, N_MEAS
 from wtsim.control.udp import CMDK, HELLO, MEAS, BYE, UdpControllerClient, pack, unpack
 from wtsim.errors import ConfigError
@@ -44,7 +45,7 @@ def test_codec_roundtrip_and_errors():
 def test_remote_bind_needs_flag(nrel5mw, tmp_path):
     from wtsim.external.wind import wind_params_from_spec
     with pytest.raises(ConfigError, match="--allow-remote"):
-        build_plant(nrel5mw, wind_params_from_spec("10"), "udp://10.1.2.3:5000", run_dir=tmp_path)
+        build_plant(nrel5mw, make_run(wind="10", controller="udp://10.1.2.3:5000"), run_dir=tmp_path)
 
 
 @pytest.mark.slow
@@ -56,11 +57,11 @@ def test_rosco_through_bridge_matches_in_process(wind, nrel5mw, tmp_path):
                                "127.0.0.1", str(port), "--connect-timeout", "600"],
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     try:
-        a = simulate(nrel5mw, f"udp://127.0.0.1:{port}", str(wind), 150.0, tmp_path / "udp", stats_from=100.0)
+        a = simulate(make_run(controller=f"udp://127.0.0.1:{port}", wind=str(wind), tmax=150.0, stats_from=100.0), tmp_path / "udp", turbine=nrel5mw)
     finally:
         out, err = client.communicate(timeout=60)
     assert client.returncode == 0, err.decode()
-    b = simulate(nrel5mw, "rosco", str(wind), 150.0, tmp_path / "dll", stats_from=100.0)
+    b = simulate(make_run(controller="rosco", wind=str(wind), tmax=150.0, stats_from=100.0), tmp_path / "dll", turbine=nrel5mw)
     assert a.status == "completed" and a.summary["controller_events"]["timeouts"] == 0
     for ch in ("RotSpeed", "GenPwr", "BldPitch1"):
         ma, mb = a.summary["channels"][ch]["mean"], b.summary["channels"][ch]["mean"]
@@ -111,7 +112,7 @@ def test_bridge_faults_are_logged_held_and_trip(nrel5mw, tmp_path):
     th = threading.Thread(target=_misbehaving_client, args=(port, done), daemon=True)
     th.start()
     try:
-        res = simulate(nrel5mw, f"udp://127.0.0.1:{port}", "12", 3.0, tmp_path, controller_dt=0.05)
+        res = simulate(make_run(controller=f"udp://127.0.0.1:{port}", wind="12", tmax=3.0, controller_dt=0.05), tmp_path, turbine=nrel5mw)
     finally:
         done.set()
         th.join(5)

@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from conftest import make_run
 from wtsim.session import simulate
 
 
@@ -18,10 +19,8 @@ def _window(res, name, a, b):
 
 @pytest.fixture(scope="module")
 def runs(nrel5mw, tmp_path_factory):
-    yawed = simulate(nrel5mw, "rosco", "8", 240.0, tmp_path_factory.mktemp("yawed"), aero="bem",
-                     devices=True, yaw_error_deg=20.0)
-    aligned = simulate(nrel5mw, "rosco", "8", 240.0, tmp_path_factory.mktemp("aligned"), aero="bem",
-                       devices=True)
+    yawed = simulate(make_run(controller="rosco", wind="8", tmax=240.0, aero="bem", devices=True, yaw_error=20.0), tmp_path_factory.mktemp("yawed"), turbine=nrel5mw)
+    aligned = simulate(make_run(controller="rosco", wind="8", tmax=240.0, aero="bem", devices=True), tmp_path_factory.mktemp("aligned"), turbine=nrel5mw)
     assert yawed.status == "completed" and aligned.status == "completed"
     return yawed, aligned
 

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import pytest
 
+from conftest import make_run
 from wtsim.model.scenario import Fault
 from wtsim.session import simulate
 
@@ -13,10 +14,9 @@ def test_two_hour_run_temperatures_and_filter_pollution(nrel5mw, tmp_path):
     bearing temperatures rise to plausible steady values; a blocked oil filter
     (pollution 1.0) raises the oil pressure and the mesh temperature; all these
     channels are in the .out file."""
-    kw = dict(stats_from=6600.0, dt_out=1.0, devices=True, ambient_temperature_c=10.0)
-    a = simulate(nrel5mw, "builtin", "11.4", 7200.0, tmp_path / "clean", **kw)
-    b = simulate(nrel5mw, "builtin", "11.4", 7200.0, tmp_path / "blocked",
-                 faults=(Fault(kind="filter_pollution", at_s=0.0, value=1.0),), **kw)
+    kw = dict(stats_from=6600.0, dt_out=1.0, devices=True, ambient=10.0)
+    a = simulate(make_run(controller="builtin", wind="11.4", tmax=7200.0, **kw), tmp_path / "clean", turbine=nrel5mw)
+    b = simulate(make_run(controller="builtin", wind="11.4", tmax=7200.0, faults=(Fault(kind="filter_pollution", at_s=0.0, value=1.0),), **kw), tmp_path / "blocked", turbine=nrel5mw)
     ca, cb = a.summary["channels"], b.summary["channels"]
     for ch in ("GbxMeshT", "GbxOilT", "GenStatT1", "GenBrgFT", "GbxOilP", "NacT"):
         assert ch in a.names

@@ -6,16 +6,17 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from conftest import make_run
 from wtsim.errors import ConfigError
-from wtsim.external.wind import UniformWindParams
-from wtsim.model.scenario import FAULT_DEVICES, Fault, load_scenario
+from wtsim.model.run import load_run
+from wtsim.model.scenario import FAULT_DEVICES, Fault
 from wtsim.session import simulate
 
-HOT = dict(devices=True, ambient_temperature_c=45.0)     # oil above 40 degC: oil pump high, water pump on
+HOT = dict(devices=True, ambient=45.0)     # oil above 40 degC: oil pump high, water pump on
 
 
 def _run(nrel5mw, path, faults=(), wind="11.4", tmax=60.0, **kw):
-    return simulate(nrel5mw, "builtin", wind, tmax, path, faults=tuple(Fault(**f) for f in faults), **kw)
+    return simulate(make_run(controller="builtin", wind=wind, tmax=tmax, faults=tuple(Fault(**f) for f in faults), **kw), path, turbine=nrel5mw)
 
 
 def _first(t, cond):
@@ -145,7 +146,9 @@ def test_yaw_motor_and_yaw_brake_failures(nrel5mw, tmp_path):
     """Wind 17 deg off the nacelle: the default logic yaws from about 38 s.  Yaw motor 1 has
     no supply from the start, motors 2 and 3 lose theirs at 45 s; the yaw brakes cannot
     apply from 20 s."""
-    w = UniformWindParams(time_s=(0.0,), speed_m_s=(11.4,), direction_rad=(0.3,))
+    w = tmp_path / "yawed.wnd"                  # 11.4 m/s from 0.3 rad (an InflowWind uniform wind file)
+    w.write_text(f"! time speed direction vshear hshear vlinshear gust\n0 11.4 {float(np.degrees(0.3))!r} 0 0 0 0 0\n")
+    w = str(w)
     ref = _run(nrel5mw, tmp_path / "ref", wind=w, devices=True)
     r = _run(nrel5mw, tmp_path / "f", [{"kind": "motor_failure", "at_s": 0.0, "device": "yaw_motor_1"},
                                        {"kind": "motor_failure", "at_s": 45.0, "device": "yaw_motor_2"},
@@ -236,17 +239,17 @@ def test_bad_device_faults_rejected(nrel5mw, tmp_path):
     p = tmp_path / "case.yaml"
     p.write_text(base + "faults:\n  - {kind: pump_failure, at_s: 5, device: main_pump}\n")
     with pytest.raises(ConfigError) as e:
-        load_scenario(p)
+        load_run(p)
     m = str(e.value)
     assert str(p) in m and "faults.0.device" in m and "main_pump" in m
     assert all(n in m for n in FAULT_DEVICES["pump_failure"])
     p.write_text(base + "faults:\n  - {kind: brake_failure, at_s: 5}\n")
     with pytest.raises(ConfigError, match=r"faults\.0\.device: brake_failure needs device: one of hss_brake, "
                                           r"yaw_brake \(missing\)"):
-        load_scenario(p)
+        load_run(p)
     p.write_text(base + "faults:\n  - {kind: filter_pollution, at_s: 5, value: 12}\n")
     with pytest.raises(ConfigError, match=r"faults\.0\.value: filter_pollution needs value: pollution 0\.\.10"):
-        load_scenario(p)
+        load_run(p)
     # programmatic faults: the same checks when the plant is built
     with pytest.raises(ConfigError, match=r"faults\.1\.device: motor_failure needs device: one of "
                                           r"gearbox_oil_pump_motor, .*pitch_motor_3 \('yaw_motor_4' is unknown\)"):

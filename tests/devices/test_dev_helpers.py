@@ -9,8 +9,8 @@ import yaml
 from numba import njit
 
 from conftest import REPO
-from wtsim.devices.params import DevicesFile
 from wtsim.io.channels import Channel
+from wtsim.model.process import DevicesFile
 from wtsim.sim.block import Block, Params, Signal
 from wtsim.sim.runner import Recorder, Simulation
 from wtsim.sim.scheduler import Diagram

@@ -13,6 +13,7 @@ from pydantic import BaseModel, ValidationError
 
 from test_dev_helpers import NREL, RAW
 from wtsim.devices import params as P
+from wtsim.model.process import DevicesFile, rated_chain_mismatches
 
 
 def _models():
@@ -49,7 +50,7 @@ def test_nrel_file_validates_with_the_rated_values():
     assert d.yaw.nacelle_inertia_kg_m2 == 2.60789e6
     assert d.pitch_servo.natural_frequency_rad_s == 300.0 and d.pitch_servo.damping_ratio == 0.5
     assert d.gearbox.rated_efficiency * d.generator.rated_efficiency == pytest.approx(0.944, abs=1e-4)
-    assert P.rated_chain_mismatches(NREL) == []
+    assert rated_chain_mismatches(NREL) == []
     assert len(NREL.sensors.channels) > 20
 
 
@@ -57,14 +58,14 @@ def test_inconsistent_rated_chain_is_rejected():
     raw = copy.deepcopy(RAW)
     raw["thermal"]["generator"]["rated_water_in_temp_k"] += 1.0
     with pytest.raises(ValidationError, match="rated cooling chain inconsistent.*rated_water_in_temp_k"):
-        P.DevicesFile.model_validate(raw)
+        DevicesFile.model_validate(raw)
 
 
 def test_unknown_keys_bad_nameplates_and_frozen_models():
     raw = copy.deepcopy(RAW)
     raw["devices"]["yaw"]["brakes"] = 1
     with pytest.raises(ValidationError, match="Extra inputs"):
-        P.DevicesFile.model_validate(raw)
+        DevicesFile.model_validate(raw)
     m = dict(RAW["devices"]["yaw"]["pump_motor"])
     m["rated_current_a"] = 1.0                              # efficiency > 1 - s
     with pytest.raises(ValidationError, match="efficiency"):

@@ -15,8 +15,9 @@ from wtsim.dynamics.thermal.brake_thermal import (BrakeThermal, BrakeThermalPara
 from wtsim.dynamics.thermal.gearbox_thermal import GearboxThermal, GearboxThermalParams, derive_gearbox_thermal
 from wtsim.dynamics.thermal.generator_thermal import (GeneratorThermal, GeneratorThermalParams,
                                                       derive_generator_thermal)
-from wtsim.dynamics.thermal.networks import NacelleThermal, NacelleThermalParams, ThermalNetwork
+from wtsim.dynamics.thermal.networks import NacelleThermal, NacelleThermalParams
 from wtsim.numerics.linalg import expm
+from wtsim.numerics.thermal_network import ThermalNetwork
 
 
 def test_expm_and_network_builder():

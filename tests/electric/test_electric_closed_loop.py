@@ -6,14 +6,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from conftest import make_run
 from wtsim.session import simulate
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("wind", [8.0, 16.0])
 def test_dfig_matches_torque_lag_in_closed_loop(wind, nrel5mw, tmp_path):
-    a = simulate(nrel5mw, "rosco", str(wind), 150.0, tmp_path / "lag", stats_from=100.0, generator="torque_lag")
-    b = simulate(nrel5mw, "rosco", str(wind), 150.0, tmp_path / "dfig", stats_from=100.0, generator="dfig")
+    a = simulate(make_run(controller="rosco", wind=str(wind), tmax=150.0, stats_from=100.0, generator="torque_lag"), tmp_path / "lag", turbine=nrel5mw)
+    b = simulate(make_run(controller="rosco", wind=str(wind), tmax=150.0, stats_from=100.0, generator="dfig"), tmp_path / "dfig", turbine=nrel5mw)
     ca, cb = a.summary["channels"], b.summary["channels"]
     assert cb["GenPwr"]["mean"] == pytest.approx(ca["GenPwr"]["mean"], rel=0.02)
     assert cb["RotSpeed"]["mean"] == pytest.approx(ca["RotSpeed"]["mean"], rel=0.005)
@@ -25,7 +26,7 @@ def test_dfig_matches_torque_lag_in_closed_loop(wind, nrel5mw, tmp_path):
 
 @pytest.mark.slow
 def test_grid_dip_in_closed_loop(nrel5mw, tmp_path):
-    r = simulate(nrel5mw, "rosco", "16", 40.0, tmp_path, generator="dfig", grid="dip:0.33,0.2@20")
+    r = simulate(make_run(controller="rosco", wind="16", tmax=40.0, generator="dfig", grid="dip:0.33,0.2@20"), tmp_path, turbine=nrel5mw)
     assert r.status == "completed"
     t, p = r.channel("Time"), r.channel("GenPwr")
     assert np.isfinite(r.data).all()
@@ -39,7 +40,7 @@ def test_dfig_copper_losses_heat_the_winding_model(nrel5mw):
     per-phase copper losses (not the power-based estimate of the loss model)."""
     from wtsim.model.plant import build_plant
     from wtsim.sim.scheduler import Diagram
-    pl = build_plant(nrel5mw, "11.4", "builtin", devices=True, generator="dfig")
+    pl = build_plant(nrel5mw, make_run(wind="11.4", controller="builtin", devices=True, generator="dfig"))
     d = Diagram(pl.blocks, pl.dt)
     src = d.sources[("gen_thermal", "gen_stator_cu_loss_w")]
     assert (src.block, src.port) == ("generator", "stator_copper_loss_w")

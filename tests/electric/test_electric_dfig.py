@@ -9,11 +9,14 @@ import pytest
 import scipy.linalg
 from numba import njit
 
-from wtsim.dynamics.electric import dfig as D
-from wtsim.dynamics.electric.dfig import DFIGenerator, bench_electrical, dfig_output, dfig_update
+from wtsim.dynamics.electric import dfig_network as DN
+from wtsim.dynamics.electric.dfig import DFIGenerator, dfig_output, dfig_update
+from wtsim.dynamics.electric.dfig_bench import bench_electrical
+from wtsim.dynamics.electric.dfig_control import F_CROWBAR, F_NOSYNC
 from wtsim.dynamics.electric.dfig_params import ElectricalSpec, derive_dfig_params
 from wtsim.external.grid import Grid, grid_output, grid_params_from_spec
 from wtsim.io.channels import Channel
+from wtsim.numerics.linalg import expm
 from wtsim.sim.block import Block, Params, Signal
 from wtsim.sim.runner import Recorder, Simulation
 from wtsim.sim.scheduler import Diagram
@@ -68,14 +71,14 @@ def test_matrix_exponential_and_exact_discretisation_match_scipy():
     for scale in (0.1, 3.0, 40.0):
         M = scale * (rng.normal(size=(9, 9)) / 3 - 0.5 * np.eye(9))
         E = scipy.linalg.expm(M)
-        assert D.expm(M) == pytest.approx(E, rel=1e-10, abs=1e-11 * np.abs(E).max())
+        assert expm(M) == pytest.approx(E, rel=1e-10, abs=1e-11 * np.abs(E).max())
     b = block(torque=30e3, speed=W_SUPER)
     p = b.pack_params()
     A, B = np.empty((14, 14)), np.empty((14, 6))
-    D.network_matrices(p, 2 * np.pi * 50, 2 * np.pi * 50 - 3 * W_SUPER, A, B)
+    DN.network_matrices(p, 2 * np.pi * 50, 2 * np.pi * 50 - 3 * W_SUPER, A, B)
     h = 2e-4
-    sx, su = D.state_scales(p)
-    Phi, Gam = D.discretize(A, B, h, sx, su)
+    sx, su = DN.state_scales(p)
+    Phi, Gam = DN.discretize(A, B, h, sx, su)
     M = np.zeros((20, 20))
     M[:14, :14], M[:14, 14:] = A * h, B * h
     E = scipy.linalg.expm(M)
@@ -246,7 +249,7 @@ def test_33_percent_dip_oscillates_and_is_damped_within_1_s():
     assert T[-1] == pytest.approx(T_STEP, rel=1e-3)
     assert col(data, "stator_reactive_power_var")[-1] == pytest.approx(0.0, abs=1e-3 * P_RATED)
     assert np.all(np.abs(col(data, "dc_link_voltage_v") / 1150 - 1) < 0.1)
-    assert not (col(data, "converter_limit_flag").astype(int) & D.F_CROWBAR).any()
+    assert not (col(data, "converter_limit_flag").astype(int) & F_CROWBAR).any()
 
 
 @pytest.mark.parametrize("reduced", [False, True])
@@ -257,7 +260,7 @@ def test_70_percent_dip_flags_the_converter_limit_without_nan(reduced):
     flags = col(data, "converter_limit_flag").astype(int)
     assert flags.max() > 0
     if not reduced:
-        assert (flags & D.F_CROWBAR).any()
+        assert (flags & F_CROWBAR).any()
         assert col(data, "protection_loss_w").max() > 0
     # back to the set-point after the recovery
     T = col(data, "gen_torque_n_m")
@@ -326,7 +329,7 @@ def test_parked_start_synchronises_when_the_slip_is_in_range():
     k = np.argmax(conn > 0.5)
     w_sync = 100.0 * t[k - 1] / 4.0                   # speed at the synchronising step
     assert 0.55 < w_sync / (2 * np.pi * 50 / 3) < 0.65   # |slip| just below 0.4
-    assert np.all(flags[1:k] == D.F_NOSYNC) and np.all(flags[k + 1:] == 0)
+    assert np.all(flags[1:k] == F_NOSYNC) and np.all(flags[k + 1:] == 0)
     assert np.all(col(data, "gen_torque_n_m")[:k] == 0.0)
     assert abs(col(data, "gen_torque_n_m")[-1]) < 1.0
 

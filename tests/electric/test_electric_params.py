@@ -9,7 +9,8 @@ import pytest
 import yaml
 from pydantic import ValidationError
 
-from wtsim.dynamics.electric.dfig import DFIGenerator, machine_currents, P_IRMAX
+from wtsim.dynamics.electric.dfig import DFIGenerator
+from wtsim.dynamics.electric.dfig_machine import P_IRMAX, machine_currents
 from wtsim.dynamics.electric.dfig_params import ElectricalSpec, derive_dfig_params
 
 REPO = Path(__file__).resolve().parents[2]

@@ -4,8 +4,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from conftest import make_run
 from wtsim.errors import ConfigError
-from wtsim.model.scenario import Fault, load_scenario
+from wtsim.model.run import load_run
+from wtsim.model.scenario import Fault
 from wtsim.session import simulate
 
 BASE = "turbine: nrel5mw\ncontroller: builtin\nduration_s: 20\nwind: {spec: '12'}\n"
@@ -20,7 +22,7 @@ def _file(tmp_path, text):
 def test_unknown_fault_name_rejected(tmp_path):
     p = _file(tmp_path, BASE + "faults:\n  - {kind: pitch_jammed, at_s: 5, blade: 1}\n")
     with pytest.raises(ConfigError) as e:
-        load_scenario(p)
+        load_run(p)
     m = str(e.value)
     assert str(p) in m and "faults.0" in m and "pitch_jammed" in m and "pitch_stuck" in m
 
@@ -28,18 +30,18 @@ def test_unknown_fault_name_rejected(tmp_path):
 def test_fault_time_beyond_duration_rejected(tmp_path):
     p = _file(tmp_path, BASE + "faults:\n  - {kind: pitch_stuck, at_s: 25, blade: 1}\n")
     with pytest.raises(ConfigError, match=r"faults\.0\.at_s = 25.0 s lies beyond the duration 20.0 s"):
-        load_scenario(p)
+        load_run(p)
 
 
 def test_unknown_key_and_bad_signal(tmp_path):
     with pytest.raises(ConfigError, match=r"durration_s: unknown key"):
-        load_scenario(_file(tmp_path, BASE + "durration_s: 3\n"))
+        load_run(_file(tmp_path, BASE + "durration_s: 3\n"))
     with pytest.raises(ConfigError, match=r"needs signal"):
-        load_scenario(_file(tmp_path, BASE + "faults:\n  - {kind: sensor_offset, at_s: 1, signal: rpm, value: 1}\n"))
+        load_run(_file(tmp_path, BASE + "faults:\n  - {kind: sensor_offset, at_s: 1, signal: rpm, value: 1}\n"))
 
 
 def _run(nrel5mw, tmp_path, faults, wind="14", tmax=20.0):
-    return simulate(nrel5mw, "builtin", wind, tmax, tmp_path, faults=tuple(Fault(**f) for f in faults))
+    return simulate(make_run(controller="builtin", wind=wind, tmax=tmax, faults=tuple(Fault(**f) for f in faults)), tmp_path, turbine=nrel5mw)
 
 
 def test_pitch_stuck_and_runaway(nrel5mw, tmp_path):
@@ -95,5 +97,5 @@ def test_shipped_scenarios_are_valid():
     from conftest import REPO
     files = sorted((REPO / "scenarios").glob("*.yaml"))
     assert len(files) >= 6
-    kinds = {f.kind for p in files for f in load_scenario(p).faults}
+    kinds = {f.kind for p in files for f in load_run(p).faults}
     assert {"grid_loss", "pump_failure", "pitch_stuck"} <= kinds

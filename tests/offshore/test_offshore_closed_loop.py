@@ -7,6 +7,7 @@ import time
 import numpy as np
 import pytest
 
+from conftest import make_run
 from wtsim.errors import ConfigError
 from wtsim.io.channels import Channel
 from wtsim.model.plant import build_plant
@@ -23,9 +24,9 @@ def monopile():
 
 def test_offshore_sea_needs_the_flexible_offshore_turbine(monopile, nrel5mw):
     with pytest.raises(ConfigError, match="--sea"):
-        build_plant(monopile, "11.4", "builtin", structure="rigid", sea="6,10")
+        build_plant(monopile, make_run(wind="11.4", controller="builtin", structure="rigid", sea="6,10"))
     with pytest.raises(ConfigError, match="--sea"):
-        build_plant(nrel5mw, "11.4", "builtin", sea="6,10")
+        build_plant(nrel5mw, make_run(wind="11.4", controller="builtin", sea="6,10"))
 
 
 @pytest.mark.slow
@@ -40,7 +41,7 @@ def test_offshore_closed_loop_tower_base_spectrum(monopile, tmp_path):
     from wtsim.sim.scheduler import Diagram
 
     tmax = 1800.0
-    plant = build_plant(monopile, "11.4", "builtin", run_dir=tmp_path, tmax=tmax, sea="6,10")
+    plant = build_plant(monopile, make_run(wind="11.4", controller="builtin", tmax=tmax, sea="6,10"), run_dir=tmp_path)
     assert {b.name for b in plant.blocks} >= {"structure", "waves", "hydro"}
     d = Diagram(plant.blocks, plant.dt)
     chans = [Channel("M", "N-m", "tower_base_my_n_m"), Channel("F", "N", "hydro_shear_fa_n"),

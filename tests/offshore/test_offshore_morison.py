@@ -138,6 +138,6 @@ def test_offshore_hydro_blocks_need_a_substructure(nrel5mw):
         hydro_blocks(nrel5mw, "6,10", 0.01, 60.0)
 
 
-def test_offshore_bench_hydro_update():
-    us = bench_hydro_update(n=20000)
+def test_offshore_bench_hydro_update(monopile):
+    us = bench_hydro_update(*hydro_blocks(monopile, "6,10", 0.01, 600.0), n=20000)
     assert 0.0 < us < 50.0          # measured: 0.27 us per step (waves + Morison); target: a few us

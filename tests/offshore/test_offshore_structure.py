@@ -11,7 +11,7 @@ import pytest
 from numba import njit
 
 from wtsim.dynamics.structure.assembly import assemble
-from wtsim.dynamics.structure.components import structure_from_turbine
+from wtsim.dynamics.structure.from_deck import structure_from_turbine
 from wtsim.dynamics.structure.mbc import to_fixed_frame
 from wtsim.dynamics.structure.modes import natural_frequencies
 from wtsim.errors import ConfigError
@@ -189,7 +189,8 @@ def test_offshore_hydroelastic_loop_spectrum(monopile, tmp_path, monkeypatch):
     from scipy.signal import welch
 
     from wtsim.dynamics.structure.structure_block import LinearStructure
-    from wtsim.dynamics.structure.working_points import build_working_points, default_working_points
+    from wtsim.dynamics.structure.working_points import build_working_points
+    from wtsim.model.derive import default_working_points
     from wtsim.model.offshore import hydro_blocks
     from wtsim.sim.block import Block, Params
     from wtsim.sim.runner import Simulation

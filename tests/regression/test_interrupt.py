@@ -5,6 +5,7 @@ import json
 
 import pytest
 
+from conftest import make_run
 from wtsim.io.outfile import read_out
 from wtsim.session import simulate
 
@@ -15,7 +16,7 @@ def test_ctrl_c_mid_run_keeps_outputs(controller, nrel5mw, tmp_path):
         if t >= 5.0:
             raise KeyboardInterrupt
 
-    res = simulate(nrel5mw, controller, "12", 60.0, tmp_path, progress=progress)
+    res = simulate(make_run(controller=controller, wind="12", tmax=60.0), tmp_path, progress=progress, turbine=nrel5mw)
     assert res.status == "interrupted"
     names, units, data = read_out(tmp_path / "wtsim.out")
     assert data.shape[0] == 500 and data[-1, 0] == pytest.approx(4.99)

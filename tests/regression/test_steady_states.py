@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import steady_reference
+from conftest import make_run, steady_reference
 from wtsim.session import simulate
 
 TOL = {"rosco": (0.02, 0.05, 1.0), "builtin": (0.03, 0.06, 1.5)}
@@ -24,7 +24,7 @@ TOL = {"rosco": (0.02, 0.05, 1.0), "builtin": (0.03, 0.06, 1.5)}
 @pytest.mark.parametrize("wind", [8.0, 16.0, 20.0])
 def test_steady_state_matches_openfast(controller, wind, nrel5mw, tmp_path):
     ref = steady_reference()[wind]
-    res = simulate(nrel5mw, controller, str(wind), 150.0, tmp_path, stats_from=100.0)
+    res = simulate(make_run(controller=controller, wind=str(wind), tmax=150.0, stats_from=100.0), tmp_path, turbine=nrel5mw)
     assert res.status == "completed", res.summary["error"]
     ch = res.summary["channels"]
     rs, pw, pt = TOL[controller]
@@ -40,7 +40,7 @@ def test_steady_state_matches_openfast(controller, wind, nrel5mw, tmp_path):
 def test_rated_wind_is_reported(controller, nrel5mw, tmp_path):
     """11.4 m/s: reported only; checked to be in the right operating region."""
     ref = steady_reference()[11.4]
-    res = simulate(nrel5mw, controller, "11.4", 150.0, tmp_path, stats_from=100.0)
+    res = simulate(make_run(controller=controller, wind="11.4", tmax=150.0, stats_from=100.0), tmp_path, turbine=nrel5mw)
     ch = res.summary["channels"]
     print(f"11.4 m/s {controller}: RotSpeed {ch['RotSpeed']['mean']:.3f} rpm (OpenFAST "
           f"{ref['RotSpeed']:.3f}), GenPwr {ch['GenPwr']['mean']:.0f} kW ({ref['GenPwr']:.0f}), "
@@ -50,8 +50,8 @@ def test_rated_wind_is_reported(controller, nrel5mw, tmp_path):
 
 
 def test_two_runs_are_bit_identical(nrel5mw, tmp_path):
-    a = simulate(nrel5mw, "builtin", "step:8,14@20", 40.0, tmp_path / "a", seed=3)
-    b = simulate(nrel5mw, "builtin", "step:8,14@20", 40.0, tmp_path / "b", seed=3)
+    a = simulate(make_run(controller="builtin", wind="step:8,14@20", tmax=40.0, seed=3), tmp_path / "a", turbine=nrel5mw)
+    b = simulate(make_run(controller="builtin", wind="step:8,14@20", tmax=40.0, seed=3), tmp_path / "b", turbine=nrel5mw)
     assert a.data.shape == b.data.shape == (4000, len(a.names))
     assert (a.data == b.data).all()
     assert a.out_file.read_bytes().split(b"\n")[6:] == b.out_file.read_bytes().split(b"\n")[6:]
@@ -59,7 +59,7 @@ def test_two_runs_are_bit_identical(nrel5mw, tmp_path):
 
 def test_step_response_follows_wind(nrel5mw, tmp_path):
     """8 -> 14 m/s step: the baseline reaches rated speed and power and pitches."""
-    res = simulate(nrel5mw, "builtin", "step:8,14@30", 90.0, tmp_path)
+    res = simulate(make_run(controller="builtin", wind="step:8,14@30", tmax=90.0), tmp_path, turbine=nrel5mw)
     t = res.channel("Time")
     before, after = t < 30, t > 70
     assert res.channel("GenPwr")[before].mean() < 2000
@@ -72,9 +72,9 @@ def test_step_response_follows_wind(nrel5mw, tmp_path):
 def test_turbulent_closed_loop_is_reproducible_and_regulates(nrel5mw, tmp_path):
     """Class B turbulence at 16 m/s with ROSCO: the same seed gives bit-identical runs,
     another seed another run; rated power and speed are held on average."""
-    a = simulate(nrel5mw, "rosco", "turbulent:16,B,seed=3", 120.0, tmp_path / "a", stats_from=20.0)
-    b = simulate(nrel5mw, "rosco", "turbulent:16,B,seed=3", 120.0, tmp_path / "b", stats_from=20.0)
-    c = simulate(nrel5mw, "rosco", "turbulent:16,B,seed=4", 120.0, tmp_path / "c", stats_from=20.0)
+    a = simulate(make_run(controller="rosco", wind="turbulent:16,B,seed=3", tmax=120.0, stats_from=20.0), tmp_path / "a", turbine=nrel5mw)
+    b = simulate(make_run(controller="rosco", wind="turbulent:16,B,seed=3", tmax=120.0, stats_from=20.0), tmp_path / "b", turbine=nrel5mw)
+    c = simulate(make_run(controller="rosco", wind="turbulent:16,B,seed=4", tmax=120.0, stats_from=20.0), tmp_path / "c", turbine=nrel5mw)
     assert np.array_equal(a.data, b.data) and not np.array_equal(a.data, c.data)
     ch = a.summary["channels"]
     assert ch["Wind1VelX"]["std"] > 0.8                     # the rotor sees turbulence

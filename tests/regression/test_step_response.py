@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import reference_file
+from conftest import make_run, reference_file
 from wtsim.session import simulate
 
 # channel: (wtsim name, reference column, tolerance on window means, RMS / ref std)
@@ -24,7 +24,7 @@ CHANNELS = {
 @pytest.mark.slow
 def test_rosco_step_response_matches_openfast(nrel5mw, tmp_path):
     ref = np.genfromtxt(reference_file("openfast_nrel5mw_rosco_step_10-16.csv"), delimiter=",", names=True)
-    res = simulate(nrel5mw, "rosco", str(reference_file("step_10-12-14-16_50s.wnd")), 200.0, tmp_path)
+    res = simulate(make_run(controller="rosco", wind=str(reference_file("step_10-12-14-16_50s.wnd")), tmax=200.0), tmp_path, turbine=nrel5mw)
     assert res.status == "completed"
     t_ref = ref["Time_s"]
     for name, (col, tol, rms_ratio) in CHANNELS.items():

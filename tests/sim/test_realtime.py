@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import pytest
 
-from wtsim.sim.realtime import OverrunStop, Pacer, run_realtime
+from wtsim.sim.realtime import OverrunStop, Pacer, RealtimeSpec, run_realtime
 
 
 class FakeClock:
@@ -79,5 +79,5 @@ def test_overrun_stop_policy():
     fc = FakeClock()
     sim = FakeSim(fc, lambda k: 0.02 if k == 10 else 0.001)
     with pytest.raises(OverrunStop, match="overrun at t = 0.110"):
-        run_realtime(sim, 1.0, on_overrun="stop", pacer=Pacer(0.01, clock=fc.clock, sleep=fc.sleep))
+        run_realtime(sim, 1.0, RealtimeSpec(on_overrun="stop"), pacer=Pacer(0.01, clock=fc.clock, sleep=fc.sleep))
     assert sim.k == 11

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from numba import njit
 
+from conftest import make_run
 from wtsim.errors import WiringError
 from wtsim.sim.block import Block, Params, Signal
 from wtsim.sim.runner import DiskRows, Recorder, Simulation
@@ -181,7 +182,7 @@ def test_session_result_rows_are_not_held_in_memory(tmp_path):
     from wtsim.io.outfile import read_out
     from wtsim.session import simulate
 
-    res = simulate("nrel5mw", "builtin", "8", 2.0, tmp_path, aero="rotor_effective")
+    res = simulate(make_run(turbine="nrel5mw", controller="builtin", wind="8", tmax=2.0, aero="rotor_effective"), tmp_path)
     assert isinstance(res.data.base, np.memmap) or isinstance(res.data, np.memmap)
     assert res.data.shape[0] == 200 and res.channel("Time")[-1] == pytest.approx(1.99)
     names, _, table = read_out(res.out_file)

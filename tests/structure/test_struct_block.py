@@ -8,8 +8,8 @@ from numba import njit
 
 from wtsim.dynamics.structure.structure_block import (LinearStructure, bench_structure_update, structure_output,
                                                       structure_update)
-from wtsim.dynamics.structure.working_points import (build_working_points, default_working_points, reinitialise,
-                                                     schedule_coordinate)
+from wtsim.dynamics.structure.working_points import build_working_points, reinitialise, schedule_coordinate
+from wtsim.model.derive import default_working_points
 from wtsim.sim.block import Block, Params
 from wtsim.sim.runner import Simulation
 from wtsim.sim.scheduler import Diagram
@@ -67,7 +67,7 @@ def test_struct_block_holds_equilibrium(nrel5mw, wps):
     psi = np.unwrap(rec["rotor_azimuth_rad"][:, 0])
     assert psi[-1] - psi[0] == pytest.approx(om * DT * 999, rel=1e-9)
     # the blade weight gives the 1P edgewise root moment, amplitude m_b g r_cg, blades 120 deg apart
-    from wtsim.dynamics.structure.components import structure_from_turbine
+    from wtsim.dynamics.structure.from_deck import structure_from_turbine
 
     s = structure_from_turbine(nrel5mw)
     static = s.blade.elem_mass_kg @ s.blade.elem_cg_span_m * 9.80665

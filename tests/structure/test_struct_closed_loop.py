@@ -40,7 +40,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import reference_file, steady_reference
+from conftest import make_run, reference_file, steady_reference
 from wtsim.session import simulate
 
 WINDS = (8.0, 11.4, 16.0, 20.0)
@@ -56,8 +56,7 @@ KNOWN: dict[tuple[float, str], str] = {}
 def flexible_runs(nrel5mw_aerodyn_nodes, tmp_path_factory):
     out = {}
     for w in WINDS:
-        res = simulate(nrel5mw_aerodyn_nodes, "rosco", str(w), 150.0, tmp_path_factory.mktemp(f"flex{w:g}"),
-                       structure="linear")
+        res = simulate(make_run(controller="rosco", wind=str(w), tmax=150.0, structure="linear"), tmp_path_factory.mktemp(f"flex{w:g}"), turbine=nrel5mw_aerodyn_nodes)
         assert res.status == "completed", res.summary["error"]
         m = res.channel("Time") >= 120.0          # the reference's window: last 30 s
         out[w] = {c: float(res.channel(c)[m].mean()) for c in CHECKS} | {"_res": res}
@@ -107,8 +106,7 @@ def test_flexible_step_response_vs_openfast(nrel5mw_aerodyn_nodes, tmp_path):
     each step within 2 % / 3 %, peak rotor speed and peak thrust within 5 %.  (At the 10 m/s
     level, region 2, the power is +2.8 %, see the module docstring.)"""
     ref = np.genfromtxt(reference_file("openfast_nrel5mw_rosco_step_10-16.csv"), delimiter=",", names=True)
-    res = simulate(nrel5mw_aerodyn_nodes, "rosco", str(reference_file("step_10-12-14-16_50s.wnd")), 200.0, tmp_path,
-                   structure="linear")
+    res = simulate(make_run(controller="rosco", wind=str(reference_file("step_10-12-14-16_50s.wnd")), tmax=200.0, structure="linear"), tmp_path, turbine=nrel5mw_aerodyn_nodes)
     assert res.status == "completed", res.summary["error"]
     t, tr = res.channel("Time"), ref["Time_s"]
 
@@ -131,8 +129,7 @@ def test_working_point_switches_cause_no_jumps(nrel5mw, tmp_path):
     at each change of the pair (eq. 4.24 re-initialisation) the one-step change of every
     output stays below 3 x its normal one-step change (95th percentile of |dy| within
     +-1 s around the switch).  The first second (start-up transient) is excluded."""
-    res = simulate(nrel5mw, "rosco", "ramp:4,24@20,620", 640.0, tmp_path, structure="linear",
-                   dt_out=None)
+    res = simulate(make_run(controller="rosco", wind="ramp:4,24@20,620", tmax=640.0, structure="linear", dt_out=None), tmp_path, turbine=nrel5mw)
     assert res.status == "completed", res.summary["error"]
     t, wp = res.channel("Time"), res.channel("SDSWrkPt")
     switches = np.nonzero(np.diff(np.floor(wp)) != 0)[0] + 1
@@ -164,7 +161,7 @@ def test_flexible_stop_from_full_load_stays_physical(nrel5mw, tmp_path, event):
 
     wind, kw = ("16", dict(commands=(Command(at_s=30.0, command="emergency_stop"),))) if event == "emergency_stop" \
         else ("14", dict(faults=(Fault(kind="grid_loss", at_s=30.0),)))
-    res = simulate(nrel5mw, "rosco", wind, 90.0, tmp_path, structure="linear", **kw)
+    res = simulate(make_run(controller="rosco", wind=wind, tmax=90.0, structure="linear", **kw), tmp_path, turbine=nrel5mw)
     assert res.status == "completed", res.summary["error"]
     t = res.channel("Time")
     before = (t > 20.0) & (t < 30.0)

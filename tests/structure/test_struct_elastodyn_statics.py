@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 from wtsim.dynamics.aero.bem_block import BEMAero
-from wtsim.dynamics.structure.working_points import build_working_points
+from wtsim.model.derive import working_point_set
 
 
 def _cumint(f, ds):
@@ -84,7 +84,7 @@ def test_working_point_tip_deflection_matches_elastodyn_assumed_modes(nrel5mw, i
     (19.1 deg): wtsim's collective out-of-plane tip deflection within 4 % of ElastoDyn's
     assumed-mode statics under the same loads (the modal model is a little stiffer: a
     Ritz model with three shapes), the in-plane one within 10 %."""
-    wps = build_working_points(nrel5mw, blade_torsion="elastodyn")
+    wps = working_point_set(nrel5mw, blade_torsion="elastodyn")
     p = wps.points[index]
     eb, eta = wps.ebar[index], wps.etabar[index]
     n = int(wps.meta["n_blade_elements"])

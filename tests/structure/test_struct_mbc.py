@@ -5,11 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from wtsim.dynamics.structure.assembly import assemble, equilibrium, mean_aero_loads
-from wtsim.dynamics.structure.components import structure_from_turbine
+from wtsim.dynamics.structure.assembly import assemble, component_damping, equilibrium, mean_aero_loads
+from wtsim.dynamics.structure.from_deck import structure_from_turbine
 from wtsim.dynamics.structure.mbc import (blade_triples, demod_series, demodulate, mbc_matrices, remodulate,
                                           to_fixed_frame)
-from wtsim.dynamics.structure.reduction import component_damping
 
 
 def test_struct_coleman_round_trip():

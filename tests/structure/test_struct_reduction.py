@@ -8,7 +8,7 @@ from scipy.integrate import quad_vec
 from scipy.linalg import expm
 
 from wtsim.dynamics.structure.assembly import assemble
-from wtsim.dynamics.structure.components import structure_from_turbine
+from wtsim.dynamics.structure.from_deck import structure_from_turbine
 from wtsim.dynamics.structure.mbc import to_fixed_frame
 from wtsim.dynamics.structure.reduction import discretise_zoh, reduce_model, reduction_basis, state_space
 

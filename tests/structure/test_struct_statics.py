@@ -9,7 +9,8 @@ import pytest
 
 from wtsim.dynamics.structure.assembly import assemble
 from wtsim.dynamics.structure.components import (StructureData, build_blade, build_tower, effective_stiffness,
-                                                 element_springs, structure_from_turbine)
+                                                 element_springs)
+from wtsim.dynamics.structure.from_deck import structure_from_turbine
 
 
 def _with(sd: StructureData, blade=None, tower=None) -> StructureData:

@@ -14,16 +14,17 @@ import pytest
 
 from conftest import steady_reference
 from wtsim.dynamics.structure.assembly import assemble, equilibrium, mean_aero_loads
-from wtsim.dynamics.structure.components import structure_from_turbine
+from wtsim.dynamics.structure.from_deck import structure_from_turbine
 from wtsim.dynamics.structure.mbc import to_fixed_frame
-from wtsim.dynamics.structure.working_points import WorkingPointSet, build_working_points, linearize
+from wtsim.dynamics.structure.working_points import WorkingPointSet
+from wtsim.model.derive import default_working_points, linearize, working_point_set
 
 
 @pytest.mark.slow
 def test_struct_default_set_builds_within_two_minutes_and_caches(nrel5mw, tmp_path, monkeypatch):
     monkeypatch.setenv("WTSIM_CACHE_DIR", str(tmp_path / "cache"))
     t0 = time.perf_counter()
-    wps = build_working_points(nrel5mw)
+    wps = working_point_set(nrel5mw)
     elapsed = time.perf_counter() - t0
     assert elapsed < 120.0, elapsed
     regimes = [p.regime for p in wps.points]
@@ -40,7 +41,7 @@ def test_struct_default_set_builds_within_two_minutes_and_caches(nrel5mw, tmp_pa
     assert lss == pytest.approx(hss * wps.meta["gearbox_ratio"], rel=1e-9)
     # a second build is a cache hit with the same content
     t0 = time.perf_counter()
-    again = build_working_points(nrel5mw)
+    again = working_point_set(nrel5mw)
     assert time.perf_counter() - t0 < 10.0
     assert np.array_equal(again.F, wps.F) and np.array_equal(again.etabar, wps.etabar)
     assert len(list((tmp_path / "cache" / "structure").glob("wps-*.npz"))) == 1
@@ -48,8 +49,6 @@ def test_struct_default_set_builds_within_two_minutes_and_caches(nrel5mw, tmp_pa
 
 def test_struct_linearize_writes_the_set(nrel5mw, tmp_path, monkeypatch):
     monkeypatch.setenv("WTSIM_CACHE_DIR", str(tmp_path / "cache"))
-    from wtsim.dynamics.structure.working_points import default_working_points
-
     pts = default_working_points(nrel5mw)
     pts = [p for p in pts if p.regime == "startup"][-1:] + [p for p in pts if p.regime == "partial"][::2] + \
         [p for p in pts if p.regime == "full"][:2]

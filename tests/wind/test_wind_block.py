@@ -150,8 +150,8 @@ def test_configuration_errors(nrel5mw):
         BladeEffectiveWind.from_spec(nrel5mw, 16.0, "Z", rpm=12.1)
 
 
-def test_benchmark_helpers_return_figures():
-    s = bench_synthesis(tmax=600.0, dt=0.02)
+def test_benchmark_helpers_return_figures(nrel5mw):
+    s = bench_synthesis(nrel5mw, tmax=600.0, dt=0.02)
     assert (s["helices"], s["samples"]) == (6, 30000) and s["total_s"] > 0
-    b = bench_sampling(n_steps=20000)
+    b = bench_sampling(nrel5mw, n_steps=20000)
     assert b["steps"] == 20000 and b["us_per_step"] > 0

@@ -26,10 +26,10 @@ from wtsim import __version__
 
 
 def case_hash(scenario_file: Path) -> str:
-    from wtsim.model.scenario import load_scenario
+    from wtsim.model.run import load_run
     from wtsim.model.turbine import find_process_file
 
-    sc = load_scenario(scenario_file)
+    sc = load_run(scenario_file)
     h = hashlib.sha256()
     h.update(Path(scenario_file).read_bytes())
     h.update(find_process_file(sc.turbine).read_bytes())
@@ -50,14 +50,14 @@ def is_done(result_dir: Path, digest: str) -> bool:
 
 def run_case(scenario_file: str, result_dir: str) -> dict:
     """Run one case (executed on a worker); returns its record."""
-    from wtsim.model.scenario import load_scenario
-    from wtsim.session import run_scenario
+    from wtsim.model.run import load_run
+    from wtsim.session import simulate
 
     scenario_file, result_dir = Path(scenario_file), Path(result_dir)
     digest = case_hash(scenario_file)
-    sc = load_scenario(scenario_file)
+    run = load_run(scenario_file)
     t0 = time.perf_counter()
-    res = run_scenario(sc, result_dir)
+    res = simulate(run, result_dir)
     rec = {"case": result_dir.name, "status": res.status, "hash": digest,
            "error": res.summary.get("error"), "sim_time_s": res.sim_time_s,
            "wall_time_s": time.perf_counter() - t0}

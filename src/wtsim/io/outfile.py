@@ -8,6 +8,7 @@ line  content
 ====  ===========================================================================
 1     blank
 2     ``Predictions were generated on DD-Mon-YYYY at HH:MM:SS using wtsim <ver>``
+      (a simulation run: ``... generated for run <digest> using ...``)
 3     `` linked with numpy <ver>, Python <ver>``
 4     blank
 5     ``Description from the FAST input file: <description>`` (openfast_io stores
@@ -83,11 +84,16 @@ class OutFileWriter:
     fmt, time_fmt:
         printf-style number formats for the channels and for column 0 when it is
         named ``Time`` (case-insensitive).
+    generated:
+        What header line 2 says the predictions were generated for, in place of
+        OpenFAST's date and time (``on DD-Mon-YYYY at HH:MM:SS``): a simulation run
+        writes its run digest there, so that a repeated run gives the same file.
     """
 
     def __init__(self, path: str | os.PathLike[str], names: Sequence[str],
                  units: Sequence[str], description: str = "", *,
-                 fmt: str = DEFAULT_FMT, time_fmt: str = DEFAULT_TIME_FMT) -> None:
+                 fmt: str = DEFAULT_FMT, time_fmt: str = DEFAULT_TIME_FMT,
+                 generated: str | None = None) -> None:
         names = list(names)
         units = list(units)
         if not names:
@@ -110,6 +116,7 @@ class OutFileWriter:
         self.names: list[str] = names
         self.units: list[str] = units
         self.description = " ".join(str(description).split())
+        self.generated = None if generated is None else " ".join(str(generated).split())
         col_fmts = [fmt] * len(names)
         if names[0].lower() == "time":
             col_fmts[0] = time_fmt
@@ -130,12 +137,14 @@ class OutFileWriter:
 
     # ------------------------------------------------------------------ header
     def _header(self) -> str:
-        now = time.localtime()
-        date = f"{now.tm_mday:02d}-{_MONTHS[now.tm_mon - 1]}-{now.tm_year:04d}"
-        clock = f"{now.tm_hour:02d}:{now.tm_min:02d}:{now.tm_sec:02d}"
+        when = self.generated
+        if when is None:
+            now = time.localtime()
+            date = f"{now.tm_mday:02d}-{_MONTHS[now.tm_mon - 1]}-{now.tm_year:04d}"
+            when = f"on {date} at {now.tm_hour:02d}:{now.tm_min:02d}:{now.tm_sec:02d}"
         lines = [
             "",
-            f"Predictions were generated on {date} at {clock} using wtsim {__version__}",
+            f"Predictions were generated {when} using wtsim {__version__}",
             f" linked with numpy {np.__version__}, Python {platform.python_version()}",
             "",
             f"Description from the FAST input file: {self.description}",

@@ -31,9 +31,9 @@ from wtsim.dynamics.electric.torque_lag import GeneratorTorqueLag, TorqueLagPara
 from wtsim.dynamics.structure.drivetrain import DrivetrainParams, TwoMassDrivetrain
 from wtsim.errors import ConfigError
 from wtsim.external.gravity import RotorGravity, RotorGravityParams
-from wtsim.external.wind import UniformWind, UniformWindParams
 from wtsim.external.wind_spec import make_wind_block
-from wtsim.model.operating_point import OperatingPoint, steady_operating_point
+from wtsim.model.operating_point import OperatingPoint, nominal_rotor_speed, steady_operating_point
+from wtsim.model.run import Run
 from wtsim.model.turbine import Turbine
 from wtsim.sim.block import Block
 
@@ -254,12 +254,13 @@ def _structure(turbine, op, th0, devices: bool = False) -> list[Block]:
     :mod:`wtsim.dynamics.aero.blade_map` carry the motions to the nodes and the loads back."""
     from wtsim.dynamics.aero.blade_map import STRUCTURE_CONNECT, blade_maps, turbine_layouts
     from wtsim.dynamics.structure.structure_block import LinearStructure
+    from wtsim.model.derive import default_working_points
     spec, aspec = turbine.process.structure, turbine.process.aero
     mapped = aspec.layout != "structural"
     connect = (dict(STRUCTURE_CONNECT) if mapped else {}) | (BRAKE_CAPACITY if devices else {})
     blocks: list[Block] = [LinearStructure.from_turbine(
         turbine, name="structure", initial_rotor_speed=op.rotor_speed_rad_s, initial_pitch=th0,
-        selection=spec.selection, n_blade_elements=aspec.n_elements,
+        selection=spec.selection, points=default_working_points(turbine), n_blade_elements=aspec.n_elements,
         blade_torsion=spec.blade_torsion, connect=connect or None)]
     if mapped:
         blocks += blade_maps(*turbine_layouts(turbine, aspec.n_elements, aspec.layout))
@@ -406,32 +407,26 @@ def controller_rate(interval_s: float | None, dt: float, key: str) -> int:
     return int(round(r))
 
 
-def build_plant(turbine: Turbine, wind: str | UniformWindParams, controller: str = "builtin",
-                run_dir: Path | None = None, controller_dt: float | None = None,
-                allow_remote: bool = False, faults=(), seed: int = 0, commands=(),
-                initial_state: str = "production", modbus: str | None = None, tmax: float = 600.0,
-                shear_exp: float | None = None, yaw_error_deg: float = 0.0, grid: str | None = None,
-                generator: str | None = None, aero: str | None = None, devices: bool = False,
-                ambient_temperature_c: float = 10.0, structure: str | None = None,
-                sea: str | None = None) -> Plant:
-    """The plant's blocks.  ``wind`` is a ``--wind`` spec (see
-    :mod:`wtsim.external.wind_spec`) or uniform-wind parameters.  ``structure``:
-    rigid | linear (default: the process file); the linear structure needs the
-    BEM and selects it unless ``aero`` says otherwise (an error).  ``sea``: a ``--sea``
-    spec (:mod:`wtsim.external.waves.sea_state`; default calm) for a turbine with a
-    substructure and the linear structure: waves and Morison loads (:mod:`.offshore`)."""
+def build_plant(turbine: Turbine, run: Run, run_dir: Path | None = None) -> Plant:
+    """The plant's blocks for ``run`` (:class:`~wtsim.model.run.Run`) on ``turbine``.
+
+    ``run.structure``: rigid | linear (default: the process file); the linear structure
+    needs the BEM and selects it unless ``run.aero`` says otherwise (an error).
+    ``run.sea``: a ``--sea`` spec (:mod:`wtsim.external.waves.sea_state`; default calm)
+    for a turbine with a substructure and the linear structure: waves and Morison loads
+    (:mod:`.offshore`).  ``run_dir``: the run's output folder (an external controller
+    writes its files there)."""
     proc, deck, perf = turbine.process, turbine.deck, turbine.performance
     dt = proc.simulation.step_s
-    fx = fault_parameters(faults, devices)
-    if isinstance(wind, UniformWindParams):
-        wind_block, u0 = UniformWind("wind", wind), wind.speed_m_s[0]
-    else:
-        wind_block, u0 = make_wind_block(turbine, wind, tmax, seed, shear_exp, yaw_error_deg)
-    structure_model = structure or proc.structure.model
+    devices, initial_state, generator, sea = run.devices, run.initial_state, run.generator, run.sea
+    fx = fault_parameters(run.faults, devices)
+    wind_block, u0 = make_wind_block(turbine, run.wind.spec, run.duration_s, run.seed, run.wind.shear_exp,
+                                     run.wind.yaw_error_deg, rotor_speed=nominal_rotor_speed(turbine))
+    structure_model = run.structure or proc.structure.model
     if structure_model not in ("rigid", "linear"):
         raise ConfigError(None, "--structure", f"expected rigid or linear, got {structure_model!r}")
     flexible = structure_model == "linear"
-    aero_model = aero or ("bem" if flexible else proc.aero.model)
+    aero_model = run.aero or ("bem" if flexible else proc.aero.model)
     if aero_model not in ("rotor_effective", "bem"):
         raise ConfigError(None, "--aero", f"expected rotor_effective or bem, got {aero_model!r}")
     if flexible and aero_model != "bem":
@@ -459,49 +454,51 @@ def build_plant(turbine: Turbine, wind: str | UniformWindParams, controller: str
         RotorGravity("gravity", RotorGravityParams(
             rotor_mass_kg=deck.rotor_mass_kg, shaft_tilt_rad=deck.shaft_tilt_rad,
             gravity_m_s2=deck.gravity_m_s2)),
-        *_generator(turbine, op, fx, grid, generator, devices),
+        *_generator(turbine, op, fx, run.grid, generator, devices),
         _pitch(turbine, dt, th0, fx, devices, aero_model),
-        _sensors(aero_model, flexible, dt, seed, fx),
-        *(_devices(turbine, dt, initial_state, ambient_temperature_c, aero_model, fx,
+        _sensors(aero_model, flexible, dt, run.seed, fx),
+        *(_devices(turbine, dt, initial_state, run.ambient_temperature_c, aero_model, fx,
                    (generator or proc.generator.model) != "torque_lag") if devices else [
             ShaftBrake("shaft_brake", ShaftBrakeParams(
                 full_torque_n_m=float(deck.raw["ServoDyn"]["HSSBrTqF"]),
                 deploy_time_s=float(deck.raw["ServoDyn"]["HSSBrDT"]),
                 initial_fraction=1.0 if initial_state == "parked" else 0.0))]),
-        _supervisor(turbine, op, commands, initial_state),
-        _operator(modbus, allow_remote, dt, turbine if devices else None),
+        _supervisor(turbine, op, run.commands, initial_state),
+        _operator(run.modbus, run.allow_remote, dt, turbine if devices else None),
         _protection(turbine, devices),
     ]
     if flexible:                     # the tower's own aerodynamic drag (AeroDyn TwrAero)
         from wtsim.dynamics.aero.tower_drag import tower_drag_from_turbine
-        blocks.append(tower_drag_from_turbine(turbine, shear_exponent=shear_exp))
+        blocks.append(tower_drag_from_turbine(turbine, shear_exponent=run.wind.shear_exp))
     if flexible and getattr(proc, "substructure", None) is not None:    # offshore: report 5.2, 4.3
         from wtsim.model.offshore import hydro_blocks
-        blocks += hydro_blocks(turbine, sea, dt, tmax, structure=next(b for b in blocks if b.name == "structure"))
+        blocks += hydro_blocks(turbine, sea, dt, run.duration_s, structure=next(b for b in blocks if b.name == "structure"))
     elif sea is not None:
         raise ConfigError(None, "--sea", "waves act on a turbine with a substructure and the linear structure "
                           "(e.g. --turbine nrel5mw_monopile, --structure linear)")
-    if controller == "builtin":
-        rate = controller_rate(controller_dt, dt, "--controller-dt")
+    if run.controller == "builtin":
+        rate = controller_rate(run.controller_dt_s, dt, "--controller-dt")
         ctrl: Block = BaselineController("controller", proc.baseline_controller, rate=rate,
                                          initial_torque_n_m=op.gen_torque_n_m, initial_pitch_rad=th0)
         label = "built-in NREL 5-MW baseline"
     else:
-        ctrl, label = _external(turbine, controller, run_dir, dt, controller_dt, op, th0, allow_remote)
+        ctrl, label = _external(turbine, run, run_dir, dt, op, th0)
     blocks.append(ctrl)
     return Plant(blocks, dt, op, ctrl, label, aero_model, structure_model)
 
 
-def _external(turbine, spec, run_dir, dt, controller_dt, op, th0, allow_remote=False):
-    from wtsim.control.discon import DisconController, prepare_rosco_param_file
+def _external(turbine, run, run_dir, dt, op, th0):
+    from wtsim.control.discon import DisconController
+    from wtsim.control.discon_library import prepare_rosco_param_file
     from wtsim.control.external import DisconBlock, ExternalController
 
+    spec, controller_dt = run.controller, run.controller_dt_s
     if run_dir is None:
         raise ValueError("an external controller needs a run directory")
     run_dir = Path(run_dir)
     if spec.startswith("udp://"):
         from wtsim.control.udp import UdpController, parse_udp_url
-        host, port = parse_udp_url(spec, allow_remote=allow_remote)
+        host, port = parse_udp_url(spec, allow_remote=run.allow_remote)
         rate = controller_rate(controller_dt, dt, "--controller-dt")
         uc = UdpController(host, port, log_path=run_dir / "controller_events.log")
         return ExternalController("controller", uc, rate=rate, initial_torque_n_m=op.gen_torque_n_m,

@@ -1,17 +1,7 @@
-"""Scenario files: one simulation case as validated data.
+"""Scenario events: the timed faults and operator commands of a run.
 
-A scenario names the turbine and the controller, the duration, the wind, the
-ambient conditions, timed operator commands and timed faults.  It is validated
-like the process file: unknown keys, wrong types, out-of-range values, unknown
-fault or command names, and event times past the duration are rejected with the
-file, the key and what was expected.  ``wtsim run SCENARIO.yaml`` runs it.
+A scenario file (:mod:`wtsim.model.run`, ``wtsim run SCENARIO.yaml``) lists them::
 
-Example::
-
-    turbine: nrel5mw
-    controller: rosco
-    duration_s: 120
-    wind: {spec: "step:8,14@60"}
     faults:
       - {kind: pitch_stuck, at_s: 30, blade: 2}
       - {kind: sensor_offset, at_s: 50, signal: meas_gen_speed_rad_s, value: 2.0}
@@ -58,13 +48,11 @@ the devices, on the full pitch servo.
 """
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from wtsim.control.interface import MEASUREMENTS
-from wtsim.errors import ConfigError
 
 FAULT_KINDS = ("pitch_stuck", "pitch_runaway", "sensor_stuck", "sensor_offset", "sensor_noise",
                "grid_loss", "converter_trip", "pump_failure", "motor_failure", "filter_pollution",
@@ -112,13 +100,7 @@ def device_fault_problem(f) -> tuple[str, str] | None:
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class WindSpec(_Strict):
-    spec: str = Field(description="a --wind spec: 11.4 | step:8,14@60 | turbulent:12,B,seed=3 | eog:16@30 | file.wnd | file.bts")
-    shear_exp: float | None = Field(None, ge=-1.0, le=1.0, description="power-law shear exponent")
-    yaw_error_deg: float = Field(0.0, ge=-180, le=180, description="steady yaw misalignment [deg]")
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class Fault(_Strict):
@@ -151,70 +133,3 @@ class Fault(_Strict):
 class Command(_Strict):
     at_s: float = Field(ge=0, description="time of the operator command [s]")
     command: Literal["start", "normal_stop", "emergency_stop", "reset"]
-
-
-class OutputSpec(_Strict):
-    stats_from_s: float | None = Field(None, ge=0)
-    dt_out_s: float | None = Field(None, gt=0)
-
-
-class Scenario(_Strict):
-    turbine: str = "nrel5mw"
-    controller: str = "rosco"
-    controller_dt_s: float | None = Field(None, gt=0, le=1.0)
-    aero: Literal["rotor_effective", "bem"] | None = Field(None, description="aerodynamic model (default: process file)")
-    structure: Literal["rigid", "linear"] | None = Field(None, description="structural model (default: process file)")
-    generator: Literal["torque_lag", "dfig", "dfig_reduced"] | None = Field(None, description="generator model")
-    grid: str | None = Field(None, description="grid events, e.g. 'dip:0.33,0.2@5' (DFIG)")
-    sea: str | None = Field(None, description="sea state, as --sea: 'HS,TP[,DIR][,KEY=VALUE...]', "
-                            "'regular:H,T[,DIR]' or 'calm' (offshore turbines)")
-    devices: bool = Field(False, description="peripheral devices and thermal networks in the plant")
-    duration_s: float = Field(gt=0, le=1e6)
-    seed: int = Field(0, ge=0)
-    wind: WindSpec
-    ambient_temperature_c: float = Field(10.0, ge=-40, le=50)
-    initial_state: Literal["production", "parked"] = Field(
-        "production", description="start at the operating point of the initial wind, or parked: "
-        "rotor at rest, blades feathered, generator off, shaft brake applied")
-    faults: tuple[Fault, ...] = ()
-    commands: tuple[Command, ...] = ()
-    output: OutputSpec = OutputSpec()
-    description: str = ""
-
-    @model_validator(mode="after")
-    def _times(self):
-        if self.sea is not None:
-            from wtsim.errors import ConfigError
-            from wtsim.external.waves.sea_state import parse_sea
-            try:
-                parse_sea(self.sea)
-            except ConfigError as e:
-                raise ValueError(f"sea: {e}") from None
-        for i, f in enumerate(self.faults):
-            bad = device_fault_problem(f)
-            if bad is not None:
-                raise ValueError(f"faults.{i}.{bad[0]}: {bad[1]}")
-            if f.at_s >= self.duration_s:
-                raise ValueError(f"faults.{i}.at_s = {f.at_s} s lies beyond the duration "
-                                 f"{self.duration_s} s")
-        for i, c in enumerate(self.commands):
-            if c.at_s >= self.duration_s:
-                raise ValueError(f"commands.{i}.at_s = {c.at_s} s lies beyond the duration "
-                                 f"{self.duration_s} s")
-        return self
-
-
-def load_scenario(path: str | Path) -> Scenario:
-    from wtsim.model.process import config_error, read_yaml_mapping
-    path = Path(path)
-    raw = read_yaml_mapping(path, "scenario file")
-    try:
-        sc = Scenario.model_validate(raw)
-    except ValidationError as e:
-        raise config_error(path, e, Scenario) from None
-    # relative wind files are relative to the scenario file
-    spec = sc.wind.spec
-    if spec.endswith((".wnd", ".bts")) and not Path(spec).is_absolute():
-        sc = sc.model_copy(update={"wind": sc.wind.model_copy(
-            update={"spec": str((path.parent / spec).resolve())})})
-    return sc

@@ -18,9 +18,10 @@ files) runs before the clock starts, as a real-time target initialises before it
 is started.  The recorder writes small blocks (see ``session``) so that writing
 the output file never takes a step's budget.
 
-The overrun policy is ``warn`` (count it and carry on; the next steps start
-late until the backlog is worked off) or ``stop`` (end the run at the first
-overrun, keeping the outputs).  The clock and the sleep function can be
+The pacing settings are a :class:`RealtimeSpec`, the ``realtime`` section of a run
+description (:mod:`wtsim.model.run`).  The overrun policy is ``warn`` (count it and
+carry on; the next steps start late until the backlog is worked off) or ``stop``
+(end the run at the first overrun, keeping the outputs).  The clock and the sleep function can be
 injected, so the pacing logic is tested with a fake clock.
 """
 from __future__ import annotations
@@ -28,8 +29,18 @@ from __future__ import annotations
 import gc
 import time
 from dataclasses import dataclass, field
+from typing import Literal
 
 import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+
+class RealtimeSpec(BaseModel):
+    """How a run is paced (the ``realtime`` section of a run description)."""
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    enabled: bool = Field(False, description="pace simulated time to wall-clock time")
+    on_overrun: Literal["warn", "stop"] = Field("warn", description="what an overrun does: count it "
+                                                "and carry on, or end the run")
 
 
 class OverrunStop(RuntimeError):
@@ -94,11 +105,10 @@ class Pacer:
         return now
 
 
-def run_realtime(sim, tmax: float, on_overrun: str = "warn", progress=None,
+def run_realtime(sim, tmax: float, spec: RealtimeSpec = RealtimeSpec(), progress=None,
                  progress_every_s: float = 1.0, pacer: Pacer | None = None) -> RealtimeStats:
-    """Run ``sim`` to ``tmax`` paced to wall-clock time (see module docstring)."""
-    if on_overrun not in ("warn", "stop"):
-        raise ValueError(f"on_overrun must be 'warn' or 'stop', got {on_overrun!r}")
+    """Run ``sim`` to ``tmax`` paced to wall-clock time as ``spec`` says (see module docstring)."""
+    on_overrun = spec.on_overrun
     dt = sim.d.dt
     pacer = pacer or Pacer(dt)
     stats = RealtimeStats(dt)
