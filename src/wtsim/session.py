@@ -160,12 +160,13 @@ def simulate(run: Run, out_dir: str | Path = "runs/latest", turbine: Turbine | N
         summary_extra["controller_events"] = events.summary()
     if rt_stats is not None:
         summary_extra["realtime"] = rt_stats.summary()
+        period = rt_stats.period_s         # wall-clock time of one base step as paced
         summary_extra["realtime"]["cpu_load_per_block"] = {
-            k: round(v / (1e6 * plant.dt), 5) for k, v in costs.items()}
+            k: round(v / (1e6 * period), 5) for k, v in costs.items()}
         if hasattr(plant.controller, "controller"):
             n = max(1, getattr(plant.controller.controller, "call_count", 1))
             summary_extra["realtime"]["cpu_load_per_block"][plant.controller.name] = round(
-                ctrl_s / n / (plant.dt * plant.controller.rate), 5)
+                ctrl_s / n / (period * plant.controller.rate), 5)
     stats = {}
     if data.shape[0] and np.any(data[:, 0] >= t_from):
         stats = channel_stats(data[:, 0], data, names, units, t_from)
