@@ -120,6 +120,8 @@ def run(
     realtime: Optional[bool] = typer.Option(None, "--realtime/--no-realtime", help="pace simulated time to "
                                             "wall-clock time [default: no]"),
     on_overrun: Optional[str] = typer.Option(None, help="real-time overrun policy: warn | stop [default: warn]"),
+    speed: Optional[float] = typer.Option(None, help="with --realtime: simulated seconds per wall-clock second "
+                                          "(2, 10: paced faster than real time) [default: 1]"),
     allow_remote: Optional[bool] = typer.Option(None, "--allow-remote/--no-allow-remote",
                                                 help="allow binding a network bridge to a non-loopback address"),
     modbus: Optional[str] = typer.Option(None, help="serve a Modbus TCP server at HOST:PORT (e.g. 127.0.0.1:5020)"),
@@ -163,6 +165,7 @@ def serve(
     out: Path = typer.Option(Path("runs/serve"), help="output folder"),
     realtime: Optional[bool] = typer.Option(None, "--realtime/--no-realtime", help="pace to wall-clock time "
                                             "(as a controller on a PLC expects) [default: realtime]"),
+    speed: Optional[float] = typer.Option(None, help="simulated seconds per wall-clock second [default: 1]"),
     controller_dt: Optional[float] = typer.Option(None, help="controller interval [s]"),
     allow_remote: Optional[bool] = typer.Option(None, "--allow-remote/--no-allow-remote",
                                                 help="allow binding to a non-loopback address"),

@@ -81,3 +81,19 @@ def test_overrun_stop_policy():
     with pytest.raises(OverrunStop, match="overrun at t = 0.110"):
         run_realtime(sim, 1.0, RealtimeSpec(on_overrun="stop"), pacer=Pacer(0.01, clock=fc.clock, sleep=fc.sleep))
     assert sim.k == 11
+
+
+def test_speed_factor_paces_faster_than_real_time(monkeypatch):
+    """``--speed 10``: a base step of 10 ms is released every 1 ms of wall time; 1 s simulated
+    takes 0.1 s (steps 1..99 paced), the lateness and load are those of the 1 ms period."""
+    from wtsim.sim import realtime
+    fc = FakeClock()
+    monkeypatch.setattr(realtime, "Pacer", lambda period: Pacer(period, clock=fc.clock, sleep=fc.sleep,
+                                                                spin_s=0.0001))
+    sim = FakeSim(fc, lambda k: 0.0002)
+    st = run_realtime(sim, 1.0, RealtimeSpec(enabled=True, speed=10.0))
+    assert sim.k == 100 and st.period_s == pytest.approx(0.001)
+    assert st.wall_s == pytest.approx(0.098 + 0.0002, abs=5e-4) and st.overruns == 0   # real time: 0.98 s
+    assert st.busy_s / st.wall_s == pytest.approx(0.2, rel=0.05)
+    with pytest.raises(ValueError):
+        RealtimeSpec(speed=0.0)

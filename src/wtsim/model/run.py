@@ -155,6 +155,7 @@ OPTIONS: dict[str, tuple[str, ...]] = {
     "plot": ("output", "plot"),
     "realtime": ("realtime", "enabled"),
     "on_overrun": ("realtime", "on_overrun"),
+    "speed": ("realtime", "speed"),
     "modbus": ("modbus",),
     "allow_remote": ("allow_remote",),
     "generator": ("generator",),

@@ -2,7 +2,7 @@
 
 The real-time runner drives the same :meth:`Simulation.advance` as the batch
 runner, one base step at a time.  Step k is *released* at wall time
-``t0 + k dt``.  The pacer sleeps until shortly before the release, then spins on
+``t0 + k dt / speed`` (``speed`` 1: real time; 2 or 10: paced faster).  The pacer sleeps until shortly before the release, then spins on
 the monotonic clock until it is reached: sleeping alone is too coarse on a
 general-purpose kernel, and spinning alone wastes a core.
 
@@ -41,6 +41,8 @@ class RealtimeSpec(BaseModel):
     enabled: bool = Field(False, description="pace simulated time to wall-clock time")
     on_overrun: Literal["warn", "stop"] = Field("warn", description="what an overrun does: count it "
                                                 "and carry on, or end the run")
+    speed: float = Field(1.0, gt=0, le=100, description="simulated seconds per wall-clock second: 1 is "
+                         "real time, 2 or 10 a paced run faster than real time")
 
 
 class OverrunStop(RuntimeError):
@@ -110,8 +112,8 @@ def run_realtime(sim, tmax: float, spec: RealtimeSpec = RealtimeSpec(), progress
     """Run ``sim`` to ``tmax`` paced to wall-clock time as ``spec`` says (see module docstring)."""
     on_overrun = spec.on_overrun
     dt = sim.d.dt
-    pacer = pacer or Pacer(dt)
-    stats = RealtimeStats(dt)
+    pacer = pacer or Pacer(dt / spec.speed)         # the wall-clock period of one base step
+    stats = RealtimeStats(pacer.period)
     n_total = int(round(tmax / dt))
     every = max(1, int(round(progress_every_s / dt)))
     clock = pacer.clock
