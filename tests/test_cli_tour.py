@@ -99,6 +99,7 @@ def _small_campaign(tmp: Path) -> Path:
         sc = yaml.safe_load((d / c["scenario"]).read_text())
         if not sc.get("faults") and not sc.get("commands") and "@" not in sc["wind"]["spec"]:
             sc["duration_s"] = 10.0
+            sc.get("output", {}).pop("stats_from_s", None)      # the case's own lies past 10 s
             (d / c["scenario"]).write_text(yaml.safe_dump(sc))
             keep.append(c)
     man["cases"] = keep[:2]

@@ -8,6 +8,7 @@ Ctrl-C).
 from __future__ import annotations
 
 import json
+import math
 import sys
 from pathlib import Path
 from typing import Optional
@@ -28,6 +29,44 @@ err = Console(stderr=True)
 def _fail(msg: str, code: int) -> None:
     err.print(f"[bold red]error:[/] {escape(msg)}", highlight=False, soft_wrap=True)
     raise typer.Exit(code)
+
+
+def _number(option: str, value: float | None, lo: float, hi: float, what: str) -> None:
+    """A finite number in lo..hi for a command option, else one line and exit 2."""
+    if value is not None and not (math.isfinite(value) and lo <= value <= hi):
+        _fail(f"{option}: expected a finite number in {lo:g}..{hi:g} ({what}); got {value!r}", 2)
+
+
+def _out_file(option: str, path: Path) -> None:
+    """An output file whose folder exists (or can be made), else one line and exit 2."""
+    folder = Path(path).expanduser().parent
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        _fail(f"{option}: expected a file in a folder that exists or can be made ({e.strerror}); got "
+              f"{str(path)!r}", 2)
+
+
+def _internal_error(e: BaseException, log: Path, recorded: str = "") -> None:
+    """An error that is wtsim's, not the input's: the traceback to ``log``, one line, exit 3."""
+    import traceback
+    log = Path(log)
+    try:
+        log.parent.mkdir(parents=True, exist_ok=True)
+        log.write_text("".join(traceback.format_exception(e)))
+        where = f"traceback in {log}"
+    except OSError:
+        where = "the traceback could not be written"
+    first = (str(e).strip().splitlines() or [""])[0]
+    _fail(f"internal error: {type(e).__name__}: {first} ({where}{recorded})", 3)
+
+
+def error_log_path(command: str) -> Path:
+    """Where a command's internal-error traceback goes (``~/.cache/wtsim/logs``)."""
+    import os
+    import time
+    base = Path(os.environ.get("WTSIM_LOG_DIR", Path.home() / ".cache" / "wtsim" / "logs"))
+    return base / f"{time.strftime('%Y%m%d-%H%M%S')}-{command}-{os.getpid()}.log"
 
 
 def _build_run(options: dict, file: Path | None = None, defaults: dict | None = None):
@@ -83,6 +122,11 @@ def _execute(run_desc, out: Path) -> None:
         print(f"CPU load per block: {loads}")
     if res.status == "interrupted":
         raise typer.Exit(130)
+    if res.status == "failed" and not isinstance(res.error, (ConfigError, ControllerError)):
+        _internal_error(res.error, res.out_dir / "error.log",
+                        f"; outputs up to t = {res.sim_time_s:.3f} s written to {res.out_file}")
+    if res.status == "failed" and isinstance(res.error, ConfigError):
+        _fail(f"{res.error} (outputs up to t = {res.sim_time_s:.3f} s written to {res.out_file})", 2)
     if res.status in ("failed", "overrun"):
         _fail(f"run stopped at t = {res.sim_time_s:.3f} s: {s['error']} "
               f"(outputs up to there written to {res.out_file})", 1)
@@ -203,6 +247,10 @@ def wind(
     from wtsim.external.wind_report import write_wind_report
     from wtsim.model.operating_point import nominal_rotor_speed
     from wtsim.model.turbine import load_turbine
+    _number("--mean", mean, 0.1, 70.0, "mean hub wind speed [m/s]")
+    _number("--rpm", rpm, 0.0, 200.0, "rotor speed [rpm]")
+    _number("--tmax", tmax, 1.0, 1e5, "length of the realisation [s]")
+    _number("--seed", seed, 0, 2 ** 32 - 1, "random seed")
     try:
         tb = load_turbine(turbine)
         res = write_wind_report(tb, mean, turb_class, rpm, tmax, seed, out, scales=scales,
@@ -223,6 +271,8 @@ def cp_table(
     """Compute the steady Cp/Ct/Cq surface with the BEM and write it in ROSCO's format."""
     from wtsim.dynamics.aero.cp_table import write_cp_table
     from wtsim.model.turbine import load_turbine
+    _number("--wind", wind, 0.1, 70.0, "wind speed of the surface [m/s]")
+    _out_file("--out", out)
     try:
         write_cp_table(load_turbine(turbine), tsr_spec=tsr, pitch_spec=pitch, out=out, wind_m_s=wind)
     except (ConfigError, ValueError) as e:
@@ -246,7 +296,10 @@ def modes(
     from wtsim.dynamics.structure.modes import write_modes_csv
     from wtsim.model.turbine import load_turbine
     if generator not in ("locked", "free"):
-        _fail(f"--generator: expected locked or free, got {generator!r}", 2)
+        _fail(f"--generator: expected locked or free; got {generator!r}", 2)
+    _number("--rpm", rpm, 0.0, 200.0, "rotor speed [rpm]")
+    _number("--pitch", pitch, -30.0, 90.0, "blade pitch [deg]")
+    _out_file("--out", out)
     try:
         rows = write_modes_csv(out, load_turbine(turbine), rpm, pitch, generator)
     except ConfigError as e:
@@ -330,6 +383,9 @@ def bench(
     """Print the real-time factor of the standard configurations as JSON."""
     from wtsim.bench import run_benchmarks
 
+    _number("--tmax", tmax, 0.1, 1e5, "simulated time per configuration [s]")
+    if out is not None:
+        _out_file("--out", out)
     try:
         res = run_benchmarks(tmax)
     except (ConfigError, WiringError) as e:
@@ -341,10 +397,18 @@ def bench(
 
 
 def main() -> None:
+    """The ``wtsim`` command: bad input is one line and exit 2 (in the commands); an error of
+    wtsim's own is one line naming the log that holds its traceback, exit 3."""
     try:
         app()
     except KeyboardInterrupt:
         sys.exit(130)
+    except Exception as e:  # noqa: BLE001 - anything the commands did not expect
+        cmd = next((a for a in sys.argv[1:] if not a.startswith("-")), "wtsim")
+        try:
+            _internal_error(e, error_log_path(cmd))
+        except typer.Exit as ex:
+            sys.exit(ex.exit_code)
 
 
 if __name__ == "__main__":

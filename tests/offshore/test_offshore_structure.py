@@ -150,8 +150,8 @@ def test_offshore_process_file_base_keeps_its_relative_paths(tmp_path):
 
 
 @pytest.mark.parametrize("key,value,needle", [
-    ("water_depth_m", "-5.0", "substructure.water_depth_m: Input should be greater than 0 (mean water depth at "
-                              "the site [m]); expected > 0, <= 100; got -5.0"),
+    ("water_depth_m", "-5.0", "substructure.water_depth_m: expected > 0, <= 100 (mean water depth at "
+                              "the site [m]); got -5.0"),
     ("drag_coefficient", "7", "substructure.drag_coefficient"),
     ("pile_wall_thickness_m", "3.1", "expected > 0, <= 0.5"),
     ("tower_base_elevation_m", "1.0", "must be at least 1.68 m"),

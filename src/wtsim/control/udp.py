@@ -78,12 +78,16 @@ def unpack(data: bytes) -> tuple[int, int, float, np.ndarray]:
 
 def parse_udp_url(url: str, allow_remote: bool = False) -> tuple[str, int]:
     u = urlparse(url)
-    if u.scheme != "udp" or not u.hostname or not u.port:
-        raise ConfigError(None, "--controller", f"expected udp://HOST:PORT, got {url!r}")
+    try:
+        port = u.port
+    except ValueError:                  # urllib: port out of range 0-65535, or not a number
+        port = None
+    if u.scheme != "udp" or not u.hostname or not port:
+        raise ConfigError(None, "--controller", f"expected udp://HOST:PORT with a port 1..65535; got {url!r}")
     if u.hostname not in LOCAL_HOSTS and not allow_remote:
         raise ConfigError(None, "--controller", f"binding to {u.hostname} needs --allow-remote "
                           "(the default is 127.0.0.1 only)")
-    return u.hostname, int(u.port)
+    return u.hostname, int(port)
 
 
 @dataclass

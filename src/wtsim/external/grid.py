@@ -44,7 +44,7 @@ import numpy as np
 from numba import njit
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from wtsim.errors import ConfigError
+from wtsim.errors import ConfigError, problem_text
 from wtsim.sim.block import Block, Params, Signal
 
 KIND_DIP, KIND_FREQ, KIND_PHASE = 1.0, 2.0, 3.0
@@ -218,6 +218,11 @@ def grid_params_from_spec(spec: str, nominal_frequency_hz: float = 50.0,
     try:
         return GridParams(nominal_frequency_hz=nominal_frequency_hz, voltage_pu=voltage_pu,
                           events=parse_grid_events(spec))
-    except ValueError as e:   # pydantic's ValidationError is a ValueError
-        raise ConfigError(None, "--grid", f"cannot use {spec!r}: {e}. Expected e.g. "
+    except ValueError as e:   # pydantic's ValidationError is a ValueError: one line, in wtsim's words
+        if hasattr(e, "errors"):
+            err = e.errors()[0]
+            why = f"{e.title} {'.'.join(map(str, err['loc']))}: {problem_text(err)}"
+        else:
+            why = str(e)
+        raise ConfigError(None, "--grid", f"cannot use {spec!r}: {why}. Expected e.g. "
                           "dip:0.33,0.2@5;freq:49.5,1@10;phase:10@3 (or rigid)") from None

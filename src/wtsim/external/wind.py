@@ -23,7 +23,7 @@ import numpy as np
 from numba import njit
 from pydantic import Field, field_validator
 
-from wtsim.errors import ConfigError
+from wtsim.errors import ConfigError, problem_text
 from wtsim.sim.block import Block, Params, Signal
 
 
@@ -35,7 +35,7 @@ class UniformWindParams(Params):
     @field_validator("speed_m_s")
     @classmethod
     def _nonneg(cls, v):
-        if any(s < 0 or s > 100 for s in v):
+        if not all(0 <= s <= 100 for s in v):
             raise ValueError("wind speeds must lie in 0..100 m/s")
         return v
 
@@ -99,6 +99,7 @@ def wind_params_from_spec(spec: str, ramp_s: float = 0.1) -> UniformWindParams:
         return UniformWindParams(time_s=(0.0,), speed_m_s=(u,), direction_rad=(0.0,))
     except ConfigError:
         raise
-    except ValueError as e:
-        raise ConfigError(None, "--wind", f"cannot use {spec!r}: {e}. Expected a speed in "
+    except ValueError as e:         # pydantic's ValidationError too: one line, in wtsim's words
+        why = problem_text(e.errors()[0]) if hasattr(e, "errors") else str(e)
+        raise ConfigError(None, "--wind", f"cannot use {spec!r}: {why}. Expected a speed in "
                           "m/s (11.4), step:8,14@60, or a .wnd file") from None

@@ -27,6 +27,7 @@ IEC classes for events are written as turbine class + category (``IB``).
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 from wtsim.errors import ConfigError
@@ -59,6 +60,46 @@ def parse_turbulent(spec: str) -> dict:
     if not 0 < out["mean"] <= 70:
         raise _bad(spec, "mean wind must lie in 0..70 m/s")
     return out
+
+
+def check_wind_spec(spec: str) -> None:
+    """The syntax and the numbers of a ``--wind`` spec, checked without a turbine (a run
+    description is validated before its turbine is loaded): a :class:`ConfigError` for a
+    malformed spec, a number that is not finite, or a hub wind outside 0..70 m/s.  Wind
+    files are read when the run starts."""
+    s = str(spec).strip()
+    low = s.lower()
+    if not s:
+        raise _bad(s, "empty")
+    if low.endswith((".wnd", ".bts")):
+        return
+    head = low.split(":", 1)[0]
+    if low.startswith("turbulent:"):
+        try:
+            parse_turbulent(s)
+        except ValueError as e:
+            raise _bad(s, str(e)) from None
+        return
+    if ":" in low and head.rstrip("+-").split("-")[0] in EVENTS:
+        numbers = []
+        for tok in re.split(r"[,@]", s.split(":", 1)[1]):
+            try:
+                numbers.append(float(tok))
+            except ValueError:
+                continue              # a class (IB) or an option
+        if not numbers:
+            raise _bad(s, "the hub wind speed is missing")
+        if not all(math.isfinite(v) for v in numbers):
+            raise _bad(s, "every number must be finite")
+        speeds = numbers[:2] if head == "ramp" else numbers[:1]
+        if not all(0.0 <= v <= 70.0 for v in speeds):
+            raise _bad(s, "hub wind speeds must lie in 0..70 m/s")
+        return
+    up = wind_params_from_spec(s)
+    if not all(math.isfinite(v) for v in (*up.time_s, *up.speed_m_s)):
+        raise _bad(s, "every number must be finite")
+    if any(b < a for a, b in zip(up.time_s, up.time_s[1:])):
+        raise _bad(s, "step times must increase")
 
 
 def make_wind_block(turbine, spec: str, tmax: float, seed: int = 0, shear_exp: float | None = None,

@@ -23,7 +23,7 @@ from wtsim.control.baseline import BaselineParams
 from wtsim.control.supervisor import GridProtection
 from wtsim.devices.params import DevicesSection, SensorsSection, ThermalSection
 from wtsim.dynamics.electric.dfig_params import ElectricalSpec
-from wtsim.errors import ConfigError
+from wtsim.errors import ConfigError, problem_text
 from wtsim.sim.block import Params
 
 
@@ -282,21 +282,7 @@ def config_error(path: Path, e: ValidationError, root) -> ConfigError:
             model = _section_model(f.annotation) if f is not None else model
         allowed = sorted(getattr(model, "model_fields", {}))
         return ConfigError(path, key, f"unknown key; allowed here: {', '.join(allowed)}")
-    if err["type"] == "missing":
-        return ConfigError(path, key, "required key is missing")
-    expected = err["msg"].removeprefix("Value error, ")
-    fld = _field_info(root, err["loc"])
-    if fld is not None:
-        bounds = [f"{m.__class__.__name__.lower()} {getattr(m, k)}" for m in fld.metadata
-                  for k in ("gt", "ge", "lt", "le") if hasattr(m, k)]
-        if fld.description:
-            expected += f" ({fld.description})"
-        if bounds:
-            expected += "; expected " + ", ".join(
-                b.replace("gt ", "> ").replace("ge ", ">= ").replace("lt ", "< ").replace("le ", "<= ")
-                for b in bounds)
-    got = err.get("input")
-    return ConfigError(path, key, expected if isinstance(got, dict) else f"{expected}; got {got!r}")
+    return ConfigError(path, key, problem_text(err, _field_info(root, err["loc"])))
 
 
 _PATH_KEYS = (("deck",), ("rotor_performance",), ("rosco", "library"), ("rosco", "param_file"))

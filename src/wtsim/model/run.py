@@ -45,7 +45,7 @@ import re
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from wtsim.errors import ConfigError
 from wtsim.model.process import config_error, read_yaml_mapping
@@ -64,6 +64,12 @@ class WindSpec(_Strict):
                                     "(reference height = hub height)")
     yaw_error_deg: float = Field(0.0, ge=-180, le=180, description="steady wind direction relative to the "
                                  "rotor axis [deg]")
+
+    @field_validator("spec")
+    @classmethod
+    def _spec(cls, v):
+        from wtsim.external.wind_spec import check_wind_spec
+        return _checked(check_wind_spec, v)
 
 
 class OutputSpec(_Strict):
@@ -105,14 +111,30 @@ class Run(_Strict):
     allow_remote: bool = Field(False, description="allow binding a network bridge to a non-loopback address")
     description: str = ""
 
+    @field_validator("sea")
+    @classmethod
+    def _sea(cls, v):
+        from wtsim.external.waves.sea_state import parse_sea
+        return v if v is None else _checked(parse_sea, v)
+
+    @field_validator("grid")
+    @classmethod
+    def _grid(cls, v):
+        from wtsim.external.grid import grid_params_from_spec
+        return v if v is None else _checked(grid_params_from_spec, v)
+
+    @field_validator("controller")
+    @classmethod
+    def _controller(cls, v):
+        if v.startswith("udp://"):
+            from wtsim.control.udp import parse_udp_url
+            _checked(parse_udp_url, v, allow_remote=True)     # the host is checked when it binds
+        elif v not in ("builtin", "rosco") and ":" not in v:
+            raise ValueError("expected builtin, rosco, LIB.so:PARAMFILE or udp://HOST:PORT")
+        return v
+
     @model_validator(mode="after")
     def _consistent(self):
-        if self.sea is not None:
-            from wtsim.external.waves.sea_state import parse_sea
-            try:
-                parse_sea(self.sea)
-            except ConfigError as e:
-                raise ValueError(f"sea: {e}") from None
         sf = self.output.stats_from_s
         if sf is not None and sf >= self.duration_s:
             raise ValueError(f"output.stats_from_s = {sf} s: statistics need t >= stats_from_s inside the "
@@ -138,6 +160,15 @@ class Run(_Strict):
         """12 hex digits of a hash of the whole description: equal runs, equal digests."""
         text = json.dumps(self.record(), sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()[:12]
+
+
+def _checked(parse, text: str, **kw) -> str:
+    """``text`` if ``parse`` accepts it; its ConfigError's problem as the field's error."""
+    try:
+        parse(text, **kw)
+    except ConfigError as e:
+        raise ValueError(e.problem) from None
+    return text
 
 
 #: the flat option names of ``wtsim run`` / ``wtsim serve`` and the field each one sets

@@ -29,7 +29,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from wtsim.errors import ConfigError
+from wtsim.errors import ConfigError, problem_text
 
 __all__ = ["SeaState", "parse_sea"]
 
@@ -177,10 +177,4 @@ def parse_sea(spec: str | SeaState | None) -> SeaState:
     except ValidationError as e:
         err = e.errors()[0]
         loc = ".".join(str(x) for x in err["loc"])
-        fld = SeaState.model_fields.get(loc)
-        why = err["msg"].removeprefix("Value error, ")
-        if fld is not None:
-            bounds = [f"{sym} {getattr(m, a)}" for m in fld.metadata
-                      for a, sym in (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<=")) if hasattr(m, a)]
-            why = f"{loc}: {why} ({fld.description})" + (f"; expected {', '.join(bounds)}" if bounds else "")
-        raise _bad(text, why) from None
+        raise _bad(text, f"{loc}: {problem_text(err, SeaState.model_fields.get(loc))}") from None
