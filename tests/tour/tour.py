@@ -1,4 +1,7 @@
-"""Every command of the README's CLI tour, run through the command line as a user types it.
+"""The README's CLI tour as test data: its commands, and how a test runs each one.
+
+The tests are ``test_tour_runs.py`` (``wtsim run``), ``test_tour_tools.py`` (the other
+commands) and ``test_tour_serve.py``: three files, so that the test workers share them.
 
 The commands are read from the README's "CLI tour" block, so a command that is changed
 there is tested as written.  Each runs through typer's runner (the command line
@@ -14,12 +17,9 @@ import json
 import shlex
 import shutil
 import socket
-import subprocess
-import sys
 import time
 from pathlib import Path
 
-import pytest
 import yaml
 from typer.testing import CliRunner
 
@@ -107,25 +107,6 @@ def _small_campaign(tmp: Path) -> Path:
     return d
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("argv", IN_PROCESS, ids=[" ".join(c[1:]) for c in IN_PROCESS])
-def test_tour_command_runs(argv, tmp_path, monkeypatch):
-    monkeypatch.chdir(REPO)             # the README's relative paths (../shared/..., scenarios/)
-    args = _adapt(argv, tmp_path)
-    r = CliRunner().invoke(app, args)
-    assert r.exit_code == 0, f"wtsim {' '.join(args)}\n{r.output}"
-    if args[0] == "run":
-        s = json.loads((tmp_path / "run" / "summary.json").read_text())
-        assert s["status"] == "completed" and s["sim_time_s"] > 0
-        assert s["run"]["duration_s"] == pytest.approx(s["tmax_s"])
-
-
-def test_tour_is_covered():
-    """Each tour line is one of the tests here: the in-process ones and ``serve`` with its clients."""
-    assert len(IN_PROCESS) + len(SERVED) == len(TOUR) and len(IN_PROCESS) >= 27
-    assert [c[1] for c in SERVED] == ["serve", "examples/udp_rosco_client.py", "examples/modbus_client.py"]
-
-
 def _free_port(kind=socket.SOCK_STREAM) -> int:
     with socket.socket(socket.AF_INET, kind) as s:
         s.bind(("127.0.0.1", 0))
@@ -147,41 +128,3 @@ def _wait_for_registers(port: int, timeout_s: float) -> None:
     finally:
         client.close()
     raise AssertionError(f"no generator speed on the Modbus server within {timeout_s} s")
-
-
-@pytest.mark.slow
-def test_tour_serve_with_the_example_clients(tmp_path):
-    """``wtsim serve`` as the README starts it (ports free ones here, 50 s of real time),
-    ROSCO behind the UDP bridge from ``examples/udp_rosco_client.py`` and, once the turbine
-    turns, a PLC from ``examples/modbus_client.py``, each a process: the run completes, the
-    PLC reads the turbine (30 reads a second apart) and its emergency stop slows the rotor."""
-    serve, udp_client, plc = SERVED
-    udp, mb = _free_port(socket.SOCK_DGRAM), _free_port()
-    argv = [a.replace(":50000", f":{udp}").replace(":5020", f":{mb}") for a in serve]
-    wtsim = str(Path(sys.executable).with_name("wtsim"))
-    server = subprocess.Popen([wtsim, *argv[1:], "--tmax", "50", "--out", str(tmp_path / "serve"), "--no-plot"],
-                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, cwd=REPO)
-
-    def client(c, port):
-        return subprocess.Popen([sys.executable, c[1], "127.0.0.1", str(port)], stdout=subprocess.PIPE,
-                                stderr=subprocess.STDOUT, text=True, cwd=REPO)
-
-    procs = [server]
-    try:
-        procs.append(client(udp_client, udp))       # the simulation waits for it, after its build
-        _wait_for_registers(mb, 600)
-        procs.append(client(plc, mb))
-        out, _ = server.communicate(timeout=400)
-        assert server.returncode == 0, out
-        outs = [p.communicate(timeout=60)[0] for p in procs[1:]]
-    finally:
-        for p in procs:
-            p.kill()
-    assert all(p.returncode == 0 for p in procs[1:]), outs
-    speeds = [float(ln.split()[1]) for ln in outs[1].splitlines() if ln.startswith("GenSpeed")]
-    assert len(speeds) == 30 and min(speeds) > 500.0           # rpm (8 m/s: 870): a producing turbine
-    assert "emergency stop sent" in outs[1] and "served" in outs[0]
-    s = json.loads((tmp_path / "serve" / "summary.json").read_text())
-    assert s["status"] == "completed" and s["controller"].startswith("UDP bridge")
-    assert s["run"]["realtime"]["enabled"] and s["run"]["modbus"] == f"127.0.0.1:{mb}"
-    assert s["channels"]["SupState"]["max"] == 4                 # the PLC's emergency stop
