@@ -20,6 +20,7 @@ import socket
 import time
 from pathlib import Path
 
+import pytest
 import yaml
 from typer.testing import CliRunner
 
@@ -128,3 +129,17 @@ def _wait_for_registers(port: int, timeout_s: float) -> None:
     finally:
         client.close()
     raise AssertionError(f"no generator speed on the Modbus server within {timeout_s} s")
+
+
+def run_tour_command(argv: list[str], tmp: Path, monkeypatch) -> None:
+    """Run one tour command as adapted by :func:`_adapt` from the repository folder (the
+    README's relative paths: ../shared/..., scenarios/); it must exit 0, and a run must
+    have completed its whole duration."""
+    monkeypatch.chdir(REPO)
+    args = _adapt(argv, tmp)
+    r = CliRunner().invoke(app, args)
+    assert r.exit_code == 0, f"wtsim {' '.join(args)}\n{r.output}"
+    if args[0] == "run":
+        s = json.loads((tmp / "run" / "summary.json").read_text())
+        assert s["status"] == "completed" and s["sim_time_s"] > 0
+        assert s["run"]["duration_s"] == pytest.approx(s["tmax_s"])
