@@ -1,9 +1,13 @@
-"""Command-line interface: ``wtsim run`` and ``wtsim bench``.
+"""Command-line interface: ``wtsim run``, ``serve``, ``wind``, ``cp-table``, ``modes``,
+``linearize``, ``dlc``, ``campaign`` and ``bench``.
 
-Bad input (unknown turbine, malformed process file, bad ``--wind``) stops with one
-line naming the file, the key and what was expected, exit code 2.  A run that
-fails or is interrupted still writes what it simulated (exit code 1, or 130 for
-Ctrl-C).
+``run`` and ``serve`` build one validated run description (:mod:`wtsim.model.run`) from
+their options, on top of a scenario file or an earlier run (``--from``).  Bad input
+(unknown turbine, malformed process file, bad ``--wind``) stops with one line naming the
+file or option, the key, what was expected and what was given, exit code 2, before
+anything runs.  A run whose controller fails, or that is interrupted, still writes what it
+simulated (exit code 1, or 130 for Ctrl-C); an error of wtsim's own is one line naming the
+log with its traceback, exit code 3.
 """
 from __future__ import annotations
 
