@@ -61,9 +61,14 @@ def steady_operating_point(turbine, wind_m_s: float) -> OperatingPoint:
         target = op.rated_power_w / eta / om
         th_hi = float(perf.pitch_rad.max())
         f = lambda th: torque(om, th) - target  # noqa: E731
-        th = brentq(f, fine, th_hi, xtol=1e-8) if f(th_hi) < 0 else th_hi
-        return OperatingPoint(U, om, float(th), target, target / N, "3")
-    return OperatingPoint(U, om, float(fine), float(q), float(q) / N, region)
+        if f(th_hi) >= 0:
+            th = th_hi
+        elif f(fine) <= 0:      # at rated speed the rotor just reaches the rated torque at fine pitch
+            th = fine
+        else:
+            th = brentq(f, fine, th_hi, xtol=1e-8)
+        return OperatingPoint(U, om, float(th), target, target * d.gearbox_efficiency / N, "3")
+    return OperatingPoint(U, om, float(fine), float(q), float(q) * d.gearbox_efficiency / N, region)
 
 
 def nominal_rotor_speed(turbine) -> Callable[[float], float]:

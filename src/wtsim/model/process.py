@@ -203,6 +203,12 @@ def rated_chain_mismatches(f: DevicesFile, tol_k: float = 0.05) -> list[str]:
     return [f"{a} = {va:.3f} K but {b} = {vb:.3f} K" for a, va, b, vb in pairs if abs(va - vb) > tol_k]
 
 
+class ShaftBrakeSpec(Strict):
+    """The reduced shaft brake (``devices/shaft_brake.py``) used without ``--devices``."""
+    full_torque_n_m: float = Field(gt=0, description="fully deployed brake torque, generator side [N m]")
+    deploy_time_s: float = Field(gt=0, le=60, description="time to full deployment [s]")
+
+
 class SimulationSpec(Strict):
     step_s: float = Field(0.01, gt=1e-4, le=0.1, description="base (mechanics) step [s]")
 
@@ -217,13 +223,16 @@ class ProcessFile(Strict):
     operation: OperationSpec
     generator: GeneratorSpec
     pitch_actuator: PitchSpec
-    baseline_controller: BaselineParams = BaselineParams()
+    baseline_controller: BaselineParams | None = Field(
+        None, description="the built-in controller's constants; default: tuned from rosco.param_file "
+        "(wtsim.model.from_deck.baseline_section)")
     supervisor: SupervisorSpec = SupervisorSpec()
     electrical: ElectricalSpec | None = None
     devices: DevicesSection | None = None
     thermal: ThermalSection | None = None
     sensors: SensorsSection | None = None
     rosco: RoscoSpec
+    shaft_brake: ShaftBrakeSpec | None = Field(None, description="default: the deck's ServoDyn HSSBrTqF, HSSBrDT")
     # filled in by later issues: devices, thermal, electrical, hydraulics
     kind: Literal["onshore", "monopile"] = "onshore"
     substructure: SubstructureSpec | None = None
@@ -322,7 +331,22 @@ def _with_base(path: Path, raw: dict, seen: tuple = ()) -> dict:
 
 def load_process_file(path: str | Path) -> ProcessFile:
     path = Path(path)
-    raw = _with_base(path, read_yaml_mapping(path, "process file"))
+    return validate_process(_with_base(path, read_yaml_mapping(path, "process file")), path)
+
+
+def load_process_text(text: str, path: Path) -> ProcessFile:
+    """A process file held in memory (``path`` names it in errors and is the base of its
+    relative paths): the turbine derived from a deck (``wtsim.model.from_deck``)."""
+    try:
+        raw = yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        raise ConfigError(path, None, f"not valid YAML: {e}") from None
+    if not isinstance(raw, dict):
+        raise ConfigError(path, None, "expected a mapping of keys at the top level")
+    return validate_process(_with_base(path, raw), path)
+
+
+def validate_process(raw: dict, path: Path) -> ProcessFile:
     try:
         return ProcessFile.model_validate(raw)
     except ValidationError as e:

@@ -693,6 +693,8 @@ def ring_integral(x: float) -> float:
 
 def fa_weighting(x) -> np.ndarray:
     """Radius-dependent weighting function f_a(r/R) of the ECN dynamic inflow model (eq. 4.33):
-    f_a = 2 pi / I(r/R); f_a(0) = 1, decreasing to 0 at the tip."""
+    f_a = 2 pi / I(r/R); f_a(0) = 1, decreasing to 0 at the tip.  I diverges at the tip:
+    a node on it (AeroDyn blade files may end at the tip radius; the tip loss makes its
+    load zero) takes f_a(0.999), which keeps its time constant R f_a finite."""
     xs = np.atleast_1d(np.asarray(x, dtype=float))
-    return np.array([2.0 * np.pi / ring_integral(v) for v in xs])
+    return np.array([2.0 * np.pi / ring_integral(min(v, 0.999)) for v in xs])
