@@ -253,7 +253,7 @@ class GeneratorCoolingSpec(Params):
     motor: MotorSpec
     pump: PumpSpec
     circuit: CircuitSpec
-    hex_resistance_fraction: float = Field(gt=0, lt=1, description="f: R_hex / R_sys,rat [-]")
+    hex_resistance_fraction: float = Field(ge=0, lt=1, description="f: R_hex / R_sys,rat; 0 without a gearbox HEX in the loop (direct drive) [-]")
     radiator_resistance_fraction: float = Field(gt=0, lt=1, description="f: R_rad / R_sys,rat [-]")
     water: FluidSpec
     radiator: RadiatorSpec
@@ -322,13 +322,13 @@ class HssBrakeSpec(Params):
     pump_motor: MotorSpec
     pump: PumpSpec
     hydraulics: TwoStorageSpec
-    design_torque_n_m: float = Field(gt=0, le=1e7, description="T_brk^dsgn at zero pressure (HSS) [N m]")
+    design_torque_n_m: float = Field(gt=0, le=1e8, description="T_brk^dsgn at zero pressure (HSS; a direct drive's rotor brake up to 1e8) [N m]")
     brake_on_pressure_pa: float = Field(gt=0, le=5e7, description="p_sys^brkon: braking starts below [Pa]")
     friction_coefficient: float = Field(gt=0, le=1, description="f_fric [-]")
-    disc_radius_m: float = Field(gt=0, le=2, description="R_disc (effective friction radius) [m]")
+    disc_radius_m: float = Field(gt=0, le=6, description="R_disc (effective friction radius) [m]")
     apply_time_s: float = Field(gt=0, le=60, description="time from the apply command to 95 % of the design torque [s]")
     friction: FrictionSpec
-    hss_inertia_kg_m2: float = Field(gt=0, le=1e6, description="HSS-equivalent drive-train inertia (hold correction, t_brk) [kg m^2]")
+    hss_inertia_kg_m2: float = Field(gt=0, le=1e9, description="HSS-equivalent drive-train inertia (hold correction, t_brk) [kg m^2]")
     substeps: int = Field(4, ge=1, le=100, description="hydraulics and mechanics substeps per block step [-]")
 
     @model_validator(mode="after")
@@ -488,7 +488,7 @@ class BrakeThermalSpec(Params):
 class NacelleThermalSpec(Params):
     """Nacelle interior air (one storage, ventilated to ambient)."""
 
-    rated_heat_w: float = Field(gt=0, le=5e6, description="heat released into the nacelle at rated [W]")
+    rated_heat_w: float = Field(gt=0, le=5e7, description="heat released into the nacelle at rated [W]")
     rated_temp_rise_k: float = Field(gt=0, le=60, description="nacelle - ambient at rated [K]")
     capacity_j_k: float = Field(gt=0, le=1e9, description="air + structure heat capacity [J/K]")
 
