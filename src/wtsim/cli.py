@@ -1,4 +1,4 @@
-"""Command-line interface: ``wtsim run``, ``serve``, ``wind``, ``cp-table``, ``modes``,
+"""Command-line interface: ``wtsim run``, ``serve``, ``init``, ``wind``, ``cp-table``, ``modes``,
 ``linearize``, ``dlc``, ``campaign`` and ``bench``.
 
 ``run`` and ``serve`` build one validated run description (:mod:`wtsim.model.run`) from
@@ -262,6 +262,39 @@ def wind(
     except (ConfigError, ValueError) as e:
         _fail(str(e), 2)
     print(json.dumps({k: (str(v) if isinstance(v, Path) else v) for k, v in res.items()}, indent=2, default=str))
+
+
+@app.command()
+def init(
+    deck: Path = typer.Argument(..., help="the turbine's OpenFAST main input file (.fst)"),
+    out: Path = typer.Option(..., help="folder of the new turbine (process.yaml is written there)"),
+    force: bool = typer.Option(False, "--force", help="overwrite an existing process.yaml"),
+) -> None:
+    """Write a complete, commented process file for an OpenFAST deck and its DISCON.IN.
+
+    ``--turbine DECK.fst`` derives the same file in memory; ``--turbine OUT`` then uses the
+    written one (edit any value there)."""
+    from wtsim.model.from_deck import process_text
+    from wtsim.model.turbine import load_turbine
+    target = out / "process.yaml"
+    if target.exists() and not force:
+        _fail(f"--out: {target}: expected a folder without process.yaml (or --force); got an existing file", 2)
+    if deck.suffix.lower() != ".fst":
+        _fail(f"DECK: expected an OpenFAST main input file (.fst); got {deck}", 2)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        _fail(f"--out: {out}: expected a folder that can be created; got {e.strerror}", 2)
+    try:
+        text, _ = process_text(deck, out_dir=out.resolve())
+        target.write_text(text)
+        tb = load_turbine(out)          # the file reads back as written
+    except ConfigError as e:
+        _fail(str(e), 2)
+    op = tb.process.operation
+    print(f"wrote {target}: {tb.process.name}, {op.rated_power_w / 1e6:g} MW at "
+          f"{op.rated_gen_speed_rad_s * 30 / math.pi:.5g} rpm generator speed, gearbox ratio "
+          f"{tb.deck.gearbox_ratio:g}; run it with: wtsim run --turbine {out}")
 
 
 @app.command("cp-table")

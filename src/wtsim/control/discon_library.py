@@ -250,10 +250,13 @@ def rosco_paths() -> tuple[Path, Path]:
     return libs[0], deck
 
 
-def prepare_rosco_param_file(src_discon_in: str | os.PathLike[str], run_dir: str | os.PathLike[str]) -> Path:
+def prepare_rosco_param_file(src_discon_in: str | os.PathLike[str], run_dir: str | os.PathLike[str],
+                             perf_file: str | os.PathLike[str] | None = None) -> Path:
     """Copy a ROSCO ``DISCON.IN`` into ``run_dir`` with every relative file path
     (:data:`ROSCO_PATH_KEYS`, e.g. the Cp/Ct/Cq ``PerfFileName``) made absolute,
-    resolved against the source file's folder.  Returns the new file's path."""
+    resolved against the source file's folder.  ``perf_file``: the performance table to
+    name instead of a ``PerfFileName`` that is not there (the turbine's own, computed by
+    ``wtsim cp-table`` when its deck has none).  Returns the new file's path."""
     src = Path(src_discon_in).expanduser().absolute()
     if not src.is_file():
         raise ControllerError(f"ROSCO parameter file not found: {src}")
@@ -278,6 +281,8 @@ def prepare_rosco_param_file(src_discon_in: str | os.PathLike[str], run_dir: str
             out.append(line)
             continue
         target = (src.parent / value).resolve()
+        if key == "PerfFileName" and not target.is_file() and perf_file is not None:
+            target = Path(perf_file).resolve()
         if key == "PerfFileName" and not target.is_file():
             raise ControllerError(f"{src}: PerfFileName: file not found: {target}")
         if '"' in str(target):

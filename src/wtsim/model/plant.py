@@ -298,13 +298,13 @@ def _generator(turbine, op, fx, grid: str | None, model: str | None, devices: bo
     """The electric conversion system: the reduced torque lag, or the DFIG with its grid.
 
     With the devices in the plant the gearbox losses are modelled there, so the
-    generator's share of the deck's overall efficiency (ServoDyn GenEff) is
-    GenEff / eta_gearbox,rated."""
+    generator's share of the deck's overall efficiency (ServoDyn GenEff times ElastoDyn
+    GBoxEff) is GenEff GBoxEff / eta_gearbox,rated."""
     proc, deck = turbine.process, turbine.deck
     model = model or proc.generator.model
     eta = deck.gen_efficiency
     if devices:
-        eta = deck.gen_efficiency / proc.devices.gearbox.rated_efficiency
+        eta = deck.gen_efficiency * deck.gearbox_efficiency / proc.devices.gearbox.rated_efficiency
     from wtsim.dynamics.electric.converter_status import ConverterStatus, ConverterStatusParams
     from wtsim.external.grid import Grid, GridParams, grid_params_from_spec
     status = ConverterStatus("converter", ConverterStatusParams(trip_at_s=fx["converter_trip_at_s"]))
@@ -350,8 +350,14 @@ def _protection(turbine, devices: bool) -> Block:
             max_gen_winding_temp_k=sp.max_gen_winding_temp_c + 273.15,
             min_gbx_oil_pressure_pa=sp.min_gbx_oil_pressure_bar * 1e5))
     return constant("no_devices", [("protection_trip_code", "-", 0.0, "no device protection in this plant"),
-                                   ("nacelle_yaw_rad", "rad", 0.0, "no yaw drive: the nacelle stays at yaw 0"),
-                                   ("gbx_loss_torque_n_m", "N*m", 0.0, "gearbox losses: 100 % gearbox (OpenFAST)")])
+                                   ("nacelle_yaw_rad", "rad", 0.0, "no yaw drive: the nacelle stays at yaw 0")])
+
+
+def _gearbox_efficiency(turbine) -> Block:
+    """Without the devices: the deck's constant gearbox efficiency (ElastoDyn GBoxEff)."""
+    from wtsim.devices.gearbox_efficiency import GearboxEfficiency, GearboxEfficiencyParams
+    return GearboxEfficiency("gearbox_efficiency", GearboxEfficiencyParams(
+        efficiency=turbine.deck.gearbox_efficiency))
 
 
 def _operator(modbus: str | None, allow_remote: bool, dt: float, devices_turbine=None) -> Block:
@@ -460,12 +466,13 @@ def build_plant(turbine: Turbine, run: Run, run_dir: Path | None = None) -> Plan
         *(_devices(turbine, dt, initial_state, run.ambient_temperature_c, aero_model, fx,
                    (generator or proc.generator.model) != "torque_lag") if devices else [
             ShaftBrake("shaft_brake", ShaftBrakeParams(
-                full_torque_n_m=float(deck.raw["ServoDyn"]["HSSBrTqF"]),
-                deploy_time_s=float(deck.raw["ServoDyn"]["HSSBrDT"]),
+                full_torque_n_m=proc.shaft_brake.full_torque_n_m if proc.shaft_brake else deck.hss_brake_torque_n_m,
+                deploy_time_s=proc.shaft_brake.deploy_time_s if proc.shaft_brake else deck.hss_brake_deploy_s,
                 initial_fraction=1.0 if initial_state == "parked" else 0.0))]),
         _supervisor(turbine, op, run.commands, initial_state),
         _operator(run.modbus, run.allow_remote, dt, turbine if devices else None),
         _protection(turbine, devices),
+        *([] if devices else [_gearbox_efficiency(turbine)]),
     ]
     if flexible:                     # the tower's own aerodynamic drag (AeroDyn TwrAero)
         from wtsim.dynamics.aero.tower_drag import tower_drag_from_turbine
@@ -478,9 +485,14 @@ def build_plant(turbine: Turbine, run: Run, run_dir: Path | None = None) -> Plan
                           "(e.g. --turbine nrel5mw_monopile, --structure linear)")
     if run.controller == "builtin":
         rate = controller_rate(run.controller_dt_s, dt, "--controller-dt")
-        ctrl: Block = BaselineController("controller", proc.baseline_controller, rate=rate,
+        if proc.baseline_controller is not None:
+            bp = proc.baseline_controller
+        else:                       # tuned from the turbine's ROSCO parameter file
+            from wtsim.model.from_deck import baseline_params
+            bp = baseline_params(turbine)
+        ctrl: Block = BaselineController("controller", bp, rate=rate,
                                          initial_torque_n_m=op.gen_torque_n_m, initial_pitch_rad=th0)
-        label = "built-in NREL 5-MW baseline"
+        label = "built-in baseline (NREL DISCON.F90 law)"
     else:
         ctrl, label = _external(turbine, run, run_dir, dt, op, th0)
     blocks.append(ctrl)
@@ -506,7 +518,9 @@ def _external(turbine, run, run_dir, dt, op, th0):
     if spec == "rosco":
         rs = turbine.process.rosco
         lib = turbine.path(rs.library, "rosco.library")
-        param = prepare_rosco_param_file(turbine.path(rs.param_file, "rosco.param_file"), run_dir)
+        param = prepare_rosco_param_file(turbine.path(rs.param_file, "rosco.param_file"), run_dir,
+                                         perf_file=turbine.path(turbine.process.rotor_performance,
+                                                                "rotor_performance"))
         interval = controller_dt if controller_dt is not None else rs.interval_s
         label = f"ROSCO ({lib.name})"
     else:
@@ -520,6 +534,7 @@ def _external(turbine, run, run_dir, dt, op, th0):
         label = f"DISCON {lib.name}"
     rate = controller_rate(interval, dt, "--controller-dt")
     dc = DisconController(lib, param, dt_controller=dt * rate, dt_sim=dt,
-                          out_root=str(run_dir / "wtsim"), n_blades=turbine.deck.n_blades)
+                          out_root=str(run_dir / "wtsim"), n_blades=turbine.deck.n_blades,
+                          individual_pitch=turbine.deck.individual_pitch)
     return DisconBlock("controller", dc, rate=rate, initial_torque_n_m=op.gen_torque_n_m,
                        initial_pitch_rad=th0), label

@@ -16,7 +16,7 @@ import numpy as np
 from wtsim.errors import ConfigError
 from wtsim.io.rotor_performance import RotorPerformance, read_rotor_performance
 from wtsim.model.deck import DeckData, read_deck
-from wtsim.model.process import ProcessFile, load_process_file, resolve_path
+from wtsim.model.process import ProcessFile, load_process_file, load_process_text, resolve_path
 
 
 @dataclass(frozen=True)
@@ -64,9 +64,22 @@ def find_process_file(turbine: str | Path) -> Path:
 
 
 def load_turbine(turbine: str | Path) -> Turbine:
-    pf = find_process_file(turbine)
-    proc = load_process_file(pf)
-    deck = read_deck(resolve_path(proc.deck, pf.parent, pf, "deck"))
+    """The turbine of a process file (or its folder, or a shipped turbine's name), or of an
+    OpenFAST deck (``.fst``): its process file is then derived in memory exactly as
+    ``wtsim init`` writes it (:mod:`wtsim.model.from_deck`)."""
+    p = Path(turbine).expanduser()
+    if p.suffix.lower() == ".fst":
+        from wtsim.model.from_deck import process_text
+
+        if not p.is_file():
+            raise ConfigError("--turbine", None, f"expected an OpenFAST deck; got {p} (not found)")
+        pf = p.resolve()
+        text, deck = process_text(pf)
+        proc = load_process_text(text, pf)
+    else:
+        pf = find_process_file(turbine)
+        proc = load_process_file(pf)
+        deck = read_deck(resolve_path(proc.deck, pf.parent, pf, "deck"))
     perf = read_rotor_performance(resolve_path(proc.rotor_performance, pf.parent, pf,
                                                "rotor_performance"))
     op = proc.operation

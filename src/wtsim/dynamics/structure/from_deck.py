@@ -17,6 +17,31 @@ __all__ = ["structure_from_deck", "structure_from_turbine", "TORSION_LOCK"]
 TORSION_LOCK = 1e4   # torsion stiffness factor of blade_torsion="elastodyn"
 
 
+#: stiffness factor of a component whose ElastoDyn DOFs are switched off (rigid: its modes lie
+#: 100 times higher in frequency, far above the reduced basis and the controller's band)
+DOF_LOCK = 1e4
+
+
+def locked_dofs(deck) -> frozenset[str]:
+    """The components the deck makes rigid (its ElastoDyn DOF switches, :attr:`DeckData.dofs`):
+    ``tower`` (TwFADOF1/2, TwSSDOF1/2 all off), ``blade`` (FlapDOF1/2, EdgeDOF all off),
+    ``drivetrain`` (DrTrDOF off), ``yaw`` (YawDOF off).  The finite-element model cannot switch
+    off one mode of a component: a component with some of its DOFs on stays flexible."""
+    dofs = dict(getattr(deck, "dofs", ()) or ())
+    if not dofs:
+        return frozenset()
+    out = set()
+    if not any(dofs.get(k, True) for k in ("TwFADOF1", "TwFADOF2", "TwSSDOF1", "TwSSDOF2")):
+        out.add("tower")
+    if not any(dofs.get(k, True) for k in ("FlapDOF1", "FlapDOF2", "EdgeDOF")):
+        out.add("blade")
+    if not dofs.get("DrTrDOF", True):
+        out.add("drivetrain")
+    if not dofs.get("YawDOF", True):
+        out.add("yaw")
+    return frozenset(out)
+
+
 def structure_from_deck(deck, n_blade_elements: int = 14, n_tower_elements: int = 15,
                         generator: Literal["locked", "free"] = "free",
                         yaw: Literal["spring", "locked"] = "spring",
@@ -27,6 +52,7 @@ def structure_from_deck(deck, n_blade_elements: int = 14, n_tower_elements: int 
     :func:`.components.element_springs`).  ``blade_torsion="elastodyn"`` stiffens the torsion springs by
     ``TORSION_LOCK`` (ElastoDyn's blade has no torsion DOF: the like-for-like model of an
     ElastoDyn deck; the torsion modes then lie far above the reduced basis and drop out).
+    The deck's DOF switches make components rigid (:func:`locked_dofs`).
     ``substructure``: a monopile spec (the process file's ``substructure`` section): the support
     structure then runs from the mudline through the pile to the tower top (:mod:`.substructure`);
     None: the deck's tower on its base."""
@@ -61,10 +87,20 @@ def structure_from_deck(deck, n_blade_elements: int = 14, n_tower_elements: int 
         tower = build_tower(ed, tw, n_tower_elements, spring_location)
     else:
         tower, sub = build_support_structure(ed, tw, substructure, n_tower_elements, spring_location)
+    locked = locked_dofs(deck)
+    if "tower" in locked:
+        tower = replace(tower, **{k: getattr(tower, k) * DOF_LOCK for k in
+                                  ("k_fa_rot", "k_ss_rot", "k_fa_trans", "k_ss_trans")})
+    if "blade" in locked:
+        blade = replace(blade, **{k: getattr(blade, k) * DOF_LOCK for k in
+                                  ("k_flap_rot", "k_edge_rot", "k_flap_trans", "k_edge_trans")})
+    if "yaw" in locked:
+        yaw = "locked"
     dt = DrivetrainComponent(
         hub_mass_kg=_f(ed, "HubMass"), hub_inertia_kg_m2=_f(ed, "HubIner"),
         gen_inertia_hss_kg_m2=_f(ed, "GenIner"), gearbox_ratio=_f(ed, "GBRatio"),
-        shaft_stiffness_n_m_rad=_f(ed, "DTTorSpr"), shaft_damping_n_m_s_rad=_f(ed, "DTTorDmp"),
+        shaft_stiffness_n_m_rad=_f(ed, "DTTorSpr") * (DOF_LOCK if "drivetrain" in locked else 1.0),
+        shaft_damping_n_m_s_rad=_f(ed, "DTTorDmp"),
         generator=generator)
     nac = NacelleComponent(
         mass_kg=_f(ed, "NacMass"), cm_m=(_f(ed, "NacCMxn", 0.0), _f(ed, "NacCMyn", 0.0), _f(ed, "NacCMzn", 0.0)),
