@@ -88,7 +88,9 @@ def run_benchmarks(tmax: float = 600.0, turbine: str = "nrel5mw") -> dict:
     nrel5mw = load_turbine("nrel5mw")          # the component figures are the NREL 5-MW's
     out["components"] = {"wind_synthesis_10min_50Hz_6helices": bench_synthesis(nrel5mw),
                          "wind_sampling_per_step": bench_sampling(nrel5mw),
-                         "dfig_electrical": bench_electrical(),
+                         "dfig_electrical": bench_electrical(
+                             nrel5mw.process.electrical, nrel5mw.process.operation.rated_gen_speed_rad_s,
+                             nrel5mw.deck.gen_efficiency, nrel5mw.process.generator.max_torque_n_m),
                          "bem_aero_update_us": bench_aero_update(nrel5mw),
                          "structure_update_us": bench_structure_update(working_point_set(nrel5mw)),
                          "waves_morison_update_us": bench_hydro_update(

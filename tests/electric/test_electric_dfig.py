@@ -34,8 +34,12 @@ for _s in DFIGenerator.outputs:
     _pos += _s.size
 
 
+#: the NREL 5-MW's rated data (the fields without defaults)
+RATED = dict(rated_power_w=5.0e6, transformer_rating_va=5.5e6)
+
+
 def block(torque=0.0, speed=W_SUB, reduced=False, **spec):
-    es = ElectricalSpec(reduced=reduced, **spec)
+    es = ElectricalSpec(reduced=reduced, **(RATED | spec))
     pr = derive_dfig_params(es, max_torque_n_m=47402.91, initial_torque_n_m=torque,
                             initial_gen_speed_rad_s=speed)
     return DFIGenerator("dfig", pr)
@@ -319,7 +323,7 @@ def test_contactor_open_disconnects_and_closing_resynchronises():
 def test_parked_start_synchronises_when_the_slip_is_in_range():
     """From standstill with the contactor closed: no synchronisation (flag 64) until the
     speed is within the converter's slip range, then connected, no NaN."""
-    b = DFIGenerator("dfig", derive_dfig_params(ElectricalSpec(), max_torque_n_m=47402.91,
+    b = DFIGenerator("dfig", derive_dfig_params(ElectricalSpec(**RATED), max_torque_n_m=47402.91,
                                                 initial_gen_speed_rad_s=0.0, initial_connected=False))
     ramp = lambda t: (0.0, 100.0 * t / 4.0, 1.0, 1, 50, 0)                          # noqa: E731
     data = simulate(b, ramp, 4.0)
@@ -335,7 +339,7 @@ def test_parked_start_synchronises_when_the_slip_is_in_range():
 
 
 def test_parameter_validation_rejects_inconsistent_control_design():
-    es = ElectricalSpec()
+    es = ElectricalSpec(**RATED)
     pr = derive_dfig_params(es, max_torque_n_m=47402.91, initial_gen_speed_rad_s=W_SUB)
     with pytest.raises(ValueError, match="outer loops"):
         type(pr).model_validate({**pr.model_dump(), "torque_loop_time_constant_s": 0.005})
@@ -375,7 +379,7 @@ def test_closed_speed_loop_with_the_drivetrain():
                                Signal("gen_contactor", "-"), *extra], 1.0,
                       [T_STEP * GEARBOX, T_STEP, 1.0] + [0.0] * sum(s.size for s in extra),
                       [1.02 * T_STEP * GEARBOX, T_STEP, 1.0] + [0.0] * sum(s.size for s in extra))
-    blk = DFIGenerator("dfig", derive_dfig_params(ElectricalSpec(), max_torque_n_m=47402.91,
+    blk = DFIGenerator("dfig", derive_dfig_params(ElectricalSpec(**RATED), max_torque_n_m=47402.91,
                                                   initial_torque_n_m=T_STEP, initial_gen_speed_rad_s=W_SUB))
     d = Diagram([src, TwoMassDrivetrain("drivetrain", dtp), Grid("grid", grid_params_from_spec("")), blk], 0.01)
     rec = Recorder(d, [Channel(n, "-", n) for n in ("gen_torque_n_m", "gen_speed_rad_s", "gen_slip")],

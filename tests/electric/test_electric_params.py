@@ -15,25 +15,27 @@ from wtsim.dynamics.electric.dfig_params import ElectricalSpec, derive_dfig_para
 
 REPO = Path(__file__).resolve().parents[2]
 RPM = np.pi / 30
+#: the NREL 5-MW's rated data (the fields without defaults)
+RATED = dict(rated_power_w=5.0e6, transformer_rating_va=5.5e6)
 
 
 def test_nrel5mw_electrical_section_is_the_documented_default():
     raw = yaml.safe_load((REPO / "turbines" / "nrel5mw" / "process.yaml").read_text())
     spec = ElectricalSpec.model_validate(raw["electrical"])
-    assert spec == ElectricalSpec()
+    assert spec == ElectricalSpec(**RATED)
     assert set(raw["electrical"]) == set(ElectricalSpec.model_fields)   # every key written out
 
 
 def test_schema_is_strict_with_units_and_bounds():
     with pytest.raises(ValidationError, match="extra"):
-        ElectricalSpec(pole_pair=3)
+        ElectricalSpec(pole_pair=3, **RATED)
     with pytest.raises(ValidationError):
-        ElectricalSpec(pole_pairs=0)
+        ElectricalSpec(pole_pairs=0, **RATED)
     with pytest.raises(ValidationError):
-        ElectricalSpec(transformer_leakage_pu=(0.03, -0.01, 0.03))
+        ElectricalSpec(transformer_leakage_pu=(0.03, -0.01, 0.03), **RATED)
     with pytest.raises(ValidationError, match="chopper"):
-        ElectricalSpec(chopper_on_pu=1.02)
-    spec = ElectricalSpec()
+        ElectricalSpec(chopper_on_pu=1.02, **RATED)
+    spec = ElectricalSpec(**RATED)
     with pytest.raises(ValidationError):
         spec.pole_pairs = 2                                          # frozen
     for name, f in ElectricalSpec.model_fields.items():
@@ -43,7 +45,7 @@ def test_schema_is_strict_with_units_and_bounds():
 
 
 def test_speed_range_and_pole_pairs():
-    spec = ElectricalSpec()
+    spec = ElectricalSpec(**RATED)
     assert spec.synchronous_speed_rad_s / RPM == pytest.approx(1000.0)
     slip = lambda rpm: 1 - rpm / 1000.0                                  # noqa: E731
     assert slip(670.0) == pytest.approx(0.33) and slip(1173.7) == pytest.approx(-0.1737)
@@ -52,14 +54,14 @@ def test_speed_range_and_pole_pairs():
 
 def test_derivation_from_per_unit_data():
     # the per-unit defaults reproduce Abad et al.'s 2 MW example machine in SI
-    two = derive_dfig_params(ElectricalSpec(rated_power_w=2e6), max_torque_n_m=1.4e4,
+    two = derive_dfig_params(ElectricalSpec(rated_power_w=2e6, transformer_rating_va=2.2e6), max_torque_n_m=1.4e4,
                              initial_gen_speed_rad_s=100.0)
     assert two.stator_resistance_ohm == pytest.approx(2.6e-3, rel=2e-3)
     assert two.rotor_resistance_ohm == pytest.approx(2.9e-3, rel=2e-3)
     assert two.stator_leakage_inductance_h == pytest.approx(87e-6, rel=2e-3)
     assert two.magnetizing_inductance_h == pytest.approx(2.5e-3, rel=2e-3)
     # the 5 MW set
-    spec = ElectricalSpec()
+    spec = ElectricalSpec(**RATED)
     pr = derive_dfig_params(spec, max_torque_n_m=47402.91, initial_gen_speed_rad_s=120.0)
     zb = 690.0 ** 2 / 5e6
     assert pr.stator_resistance_ohm == pytest.approx(0.01092 * zb)
@@ -82,7 +84,7 @@ def test_derivation_from_per_unit_data():
 def test_nrel5mw_operating_range_fits_the_converter(rpm, torque):
     """Region-2 start, rated and 10 % overspeed at maximum torque: steady states inside
     the converter's current and voltage limits, rotor current about 1 pu at rated."""
-    pr = derive_dfig_params(ElectricalSpec(), max_torque_n_m=47402.91, initial_torque_n_m=torque,
+    pr = derive_dfig_params(ElectricalSpec(**RATED), max_torque_n_m=47402.91, initial_torque_n_m=torque,
                             initial_gen_speed_rad_s=rpm * RPM)
     b = DFIGenerator("g", pr)
     x = b.initial_state()                              # raises outside the limits

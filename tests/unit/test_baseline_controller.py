@@ -7,8 +7,9 @@ import pytest
 
 from wtsim.control.baseline import BaselineController, BaselineParams, baseline_update
 from wtsim.control.interface import CMD, MEAS, N_CMD, N_MEAS
+from wtsim.model.turbine import load_turbine
 
-P = BaselineParams()
+P = load_turbine("nrel5mw").process.baseline_controller      # DISCON.F90's constants
 
 
 def ctrl():

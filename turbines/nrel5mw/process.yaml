@@ -36,7 +36,24 @@ pitch_actuator:                    # report section 3.6, eq. 3.75 (report exampl
   min_angle_deg: -5.0
   max_angle_deg: 90.0
 
-baseline_controller: {}            # NREL baseline constants (defaults = DISCON.F90)
+baseline_controller:               # NREL baseline constants (DISCON.F90; Jonkman 2009 ch. 7)
+  corner_freq_rad_s: 1.570796      # 0.25 Hz speed filter
+  pc_kp_s: 0.01882681
+  pc_ki: 0.008068634
+  pc_kk_rad: 0.1099965             # 6.302336 deg
+  pc_ref_speed_rad_s: 122.9096     # 1173.7 rpm
+  pc_min_pitch_rad: 0.0
+  pc_max_pitch_rad: 1.570796
+  pc_max_rate_rad_s: 0.1396263     # 8 deg/s
+  vs_rated_gen_speed_rad_s: 121.6805   # 1161.963 rpm
+  vs_rated_power_w: 5296610.0      # mechanical
+  vs_max_torque_n_m: 47402.91
+  vs_rgn2_k: 2.332287
+  vs_cut_in_speed_rad_s: 70.16224  # 670 rpm
+  vs_rgn2_speed_rad_s: 91.21091    # 871 rpm
+  vs_slip_pc: 10.0
+  vs_max_rate_n_m_s: 15000.0
+  vs_rgn3_min_pitch_rad: 0.01745
 
 supervisor:                        # status control (control/supervisor.py)
   overspeed_ratio: 1.2             # trip at 120 % rated generator speed

@@ -31,24 +31,27 @@ from wtsim.sim.block import Block, Params, Signal
 
 
 class BaselineParams(Params):
-    """NREL 5-MW baseline constants (``../shared/reference/nrel5mw.md``, DISCON.F90)."""
+    """The baseline's constants (DISCON.F90's names).  The turbine's own values come from its
+    process file; ``wtsim init`` tunes them from the turbine's ROSCO DISCON.IN
+    (:func:`wtsim.model.from_deck.baseline_section`); the NREL 5-MW's are Jonkman et al. 2009
+    ch. 7 (``turbines/nrel5mw/process.yaml``).  The defaults are DISCON.F90's generic ones."""
 
-    corner_freq_rad_s: float = Field(1.570796, gt=0, description="speed-filter corner [rad/s]")
-    pc_kp_s: float = Field(0.01882681, gt=0, description="pitch PI proportional gain at 0 pitch [s]")
-    pc_ki: float = Field(0.008068634, gt=0, description="pitch PI integral gain at 0 pitch [-]")
-    pc_kk_rad: float = Field(0.1099965, gt=0, description="pitch at which the gain halves [rad]")
-    pc_ref_speed_rad_s: float = Field(122.9096, gt=0, description="pitch-control speed set-point (HSS)")
+    corner_freq_rad_s: float = Field(1.570796, gt=0, description="speed-filter corner [rad/s] (0.25 Hz)")
+    pc_kp_s: float = Field(gt=0, description="pitch PI proportional gain at 0 pitch [s]")
+    pc_ki: float = Field(gt=0, description="pitch PI integral gain at 0 pitch [-]")
+    pc_kk_rad: float = Field(gt=0, description="pitch at which the gain halves [rad]")
+    pc_ref_speed_rad_s: float = Field(gt=0, description="pitch-control speed set-point (HSS) [rad/s]")
     pc_min_pitch_rad: float = Field(0.0, ge=-0.2, le=0.5)
     pc_max_pitch_rad: float = Field(1.570796, gt=0, le=1.7)
-    pc_max_rate_rad_s: float = Field(0.1396263, gt=0, le=1.0)
-    vs_rated_gen_speed_rad_s: float = Field(121.6805, gt=0)
-    vs_rated_power_w: float = Field(5296610.0, gt=0, description="rated mechanical power")
-    vs_max_torque_n_m: float = Field(47402.91, gt=0)
-    vs_rgn2_k: float = Field(2.332287, gt=0, description="region-2 gain [N m/(rad/s)^2]")
-    vs_cut_in_speed_rad_s: float = Field(70.16224, gt=0)
-    vs_rgn2_speed_rad_s: float = Field(91.21091, gt=0)
+    pc_max_rate_rad_s: float = Field(gt=0, le=1.0, description="pitch rate limit [rad/s]")
+    vs_rated_gen_speed_rad_s: float = Field(gt=0, description="start of region 3 (HSS) [rad/s]")
+    vs_rated_power_w: float = Field(gt=0, description="rated mechanical power [W]")
+    vs_max_torque_n_m: float = Field(gt=0, description="generator torque limit [N m]")
+    vs_rgn2_k: float = Field(gt=0, description="region-2 gain [N m/(rad/s)^2]")
+    vs_cut_in_speed_rad_s: float = Field(gt=0, description="start of region 1.5 (HSS) [rad/s]")
+    vs_rgn2_speed_rad_s: float = Field(gt=0, description="start of region 2 (HSS) [rad/s]")
     vs_slip_pc: float = Field(10.0, gt=0, le=50)
-    vs_max_rate_n_m_s: float = Field(15000.0, gt=0)
+    vs_max_rate_n_m_s: float = Field(gt=0, description="torque rate limit [N m/s]")
     vs_rgn3_min_pitch_rad: float = Field(0.01745, ge=0)
 
 

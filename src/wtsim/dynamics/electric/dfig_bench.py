@@ -1,6 +1,6 @@
 """Wall-time benchmark of the DFIG block alone (electric conversion system ECS, report
-section 4.5): the full and the reduced model at the NREL 5-MW rated point of the process
-file's ``electrical:`` defaults (:mod:`wtsim.dynamics.electric.dfig_params`), kernels of
+section 4.5): the full and the reduced model at a turbine's rated point (its process
+file's ``electrical:`` section, :mod:`wtsim.dynamics.electric.dfig_params`), kernels of
 :mod:`wtsim.dynamics.electric.dfig` called directly.
 """
 from __future__ import annotations
@@ -13,16 +13,16 @@ from wtsim.dynamics.electric.dfig import DFIGenerator, dfig_output, dfig_update
 from wtsim.dynamics.electric.dfig_params import ElectricalSpec, derive_dfig_params
 
 
-def bench_electrical(seconds: float = 10.0, dt: float = 0.01) -> dict:
-    """Wall time per simulated second of the DFIG block alone (full and reduced), at
-    the NREL 5-MW rated point of the process-file defaults, kernels called directly
+def bench_electrical(spec: ElectricalSpec, rated_gen_speed_rad_s: float, gen_efficiency: float,
+                     max_torque_n_m: float, seconds: float = 10.0, dt: float = 0.01) -> dict:
+    """Wall time per simulated second of the DFIG block alone (full and reduced), at the
+    rated point of ``spec`` (the turbine's ``electrical:`` section), kernels called directly
     with a base step dt.  Compilation is excluded (one warm-up step first)."""
-    spec = ElectricalSpec()
     out = {"seconds": seconds, "base_step_s": dt, "models": {}}
-    rated_speed = 122.9096
-    torque = 5.0e6 / 0.944 / rated_speed
+    rated_speed = rated_gen_speed_rad_s
+    torque = spec.rated_power_w / gen_efficiency / rated_speed
     for name, reduced in (("full", False), ("reduced", True)):
-        pr = derive_dfig_params(spec.model_copy(update={"reduced": reduced}), max_torque_n_m=47402.91,
+        pr = derive_dfig_params(spec.model_copy(update={"reduced": reduced}), max_torque_n_m=max_torque_n_m,
                                 initial_torque_n_m=torque, initial_gen_speed_rad_s=rated_speed)
         blk = DFIGenerator("dfig", pr)
         p = blk.pack_params()

@@ -82,7 +82,7 @@ class ElectricalSpec(BaseModel):
     substep_full_hz: float = Field(5000.0, gt=500.0, le=1e5, description="control/integration rate, full model [Hz]")
     substep_reduced_hz: float = Field(1000.0, gt=100.0, le=1e5, description="control/integration rate, reduced model [Hz]")
     # ---------------------------------------------------------------- rated data
-    rated_power_w: float = Field(5.0e6, gt=1e4, le=5e7, description="generator rating, per-unit base [W]")
+    rated_power_w: float = Field(gt=1e4, le=5e7, description="generator rating, per-unit base [W]")
     stator_voltage_v: float = Field(690.0, gt=100.0, le=2e4, description="rated stator line-to-line RMS voltage [V]")
     grid_frequency_hz: float = Field(50.0, ge=40.0, le=70.0, description="nominal grid frequency [Hz]")
     pole_pairs: int = Field(3, ge=1, le=20, description="pole pairs [-]")
@@ -104,7 +104,7 @@ class ElectricalSpec(BaseModel):
     dc_link_energy_time_constant_s: float = Field(0.01, gt=1e-4, le=1.0,
                                                   description="(C v_dc^2 / 2) / converter rating [s]")
     # ---------------------------------------------------------------- transformer (pu on its own base)
-    transformer_rating_va: float = Field(5.5e6, gt=1e4, le=1e8, description="transformer rating [VA]")
+    transformer_rating_va: float = Field(gt=1e4, le=1e8, description="transformer rating [VA]")
     transformer_hv_voltage_v: float = Field(33000.0, gt=100.0, le=4e5, description="HV winding line-to-line RMS voltage [V]")
     transformer_leakage_pu: tuple[LeakagePu, LeakagePu, LeakagePu] = Field(
         (0.03, 0.03, 0.03), description="star-equivalent leakage (stator, converter, HV winding) [pu]")
