@@ -37,14 +37,27 @@ CONFIGS = (
      {"aero": "bem", "structure": "linear", "generator": "dfig", "devices": True}),
     # offshore: NREL 5-MW on the OC3 monopile, JONSWAP Hs 6 m, Tp 10 s
     ("monopile_sea_rosco", "rosco", "turbulent:11.4,B,seed=1", {"turbine": "nrel5mw_monopile", "sea": "6,10"}),
+    # the other example turbines, each process file written by wtsim init: the complete plant
+    ("complete_rosco_nrel2p8_127", "rosco", "turbulent:14,B,seed=1",
+     {"turbine": "nrel2p8_127", "aero": "bem", "structure": "linear", "generator": "dfig", "devices": True}),
+    ("complete_rosco_iea15mw_monopile", "rosco", "turbulent:14,B,seed=1",
+     {"turbine": "iea15mw_monopile", "aero": "bem", "structure": "linear", "devices": True, "sea": "6,10"}),
 )
 
 
-def run_benchmarks(tmax: float = 600.0, turbine: str = "nrel5mw") -> dict:
+def run_benchmarks(tmax: float = 600.0, turbine: str = "nrel5mw", only: list[str] | None = None) -> dict:
+    """The figures of :data:`CONFIGS` (``only``: those named) and of the components."""
+    names = [c[0] for c in CONFIGS]
+    unknown = sorted(set(only or ()) - set(names))
+    if unknown:
+        from wtsim.errors import ConfigError
+        raise ConfigError("--only", None, f"expected configurations among {', '.join(names)}; got {', '.join(unknown)}")
     tb = load_turbine(turbine)
     out = {"machine": {"python": platform.python_version(), "cpu": platform.processor() or platform.machine(),
                        "cores_used": 1}, "tmax_s": tmax, "configs": {}}
     for name, ctrl, wind, opts in CONFIGS:
+        if only and name not in only:
+            continue
         run = run_from_options({"turbine": turbine, **opts, "controller": ctrl, "wind": wind, "tmax": tmax})
         tbc = load_turbine(run.turbine) if run.turbine != turbine else tb
         with tempfile.TemporaryDirectory() as tmp:

@@ -416,6 +416,7 @@ def campaign(
 def bench(
     tmax: float = typer.Option(600.0, help="simulated time per configuration [s]"),
     out: Path = typer.Option(None, help="also write the JSON here"),
+    only: Optional[str] = typer.Option(None, help="comma-separated configuration names (default: all)"),
 ) -> None:
     """Print the real-time factor of the standard configurations as JSON."""
     from wtsim.bench import run_benchmarks
@@ -424,7 +425,7 @@ def bench(
     if out is not None:
         _out_file("--out", out)
     try:
-        res = run_benchmarks(tmax)
+        res = run_benchmarks(tmax, only=[n.strip() for n in only.split(",") if n.strip()] if only else None)
     except (ConfigError, WiringError) as e:
         _fail(str(e), 2)
     text = json.dumps(res, indent=2)

@@ -94,3 +94,18 @@ def test_missing_performance_table_is_computed_by_the_bem(tmp_path):
     p = prepare_rosco_param_file(tb.path(tb.process.rosco.param_file, "x"), tmp_path / "run",
                                  perf_file=out / "Cp_Ct_Cq.txt")
     assert str((out / "Cp_Ct_Cq.txt").resolve()) in p.read_text()
+
+
+def test_init_folder_and_deck_give_the_same_outputs(tmp_path):
+    from conftest import make_run
+    from wtsim.session import simulate
+    out = tmp_path / "t"
+    assert CliRunner().invoke(app, ["init", str(FST28), "--out", str(out)]).exit_code == 0
+    rows = []
+    for name, turbine in (("folder", out), ("deck", FST28)):
+        res = simulate(make_run(turbine=str(turbine), controller="rosco", wind="step:8,12@2", tmax=4.0, plot=False),
+                       tmp_path / name)
+        assert res.status == "completed"
+        lines = (tmp_path / name / "wtsim.out").read_text().splitlines()
+        rows.append(lines[2:])          # line 2 names the run (its digest differs by the turbine's name)
+    assert rows[0] == rows[1] and len(rows[0]) > 400

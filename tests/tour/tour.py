@@ -84,7 +84,8 @@ def _adapt(argv: list[str], tmp: Path) -> list[str]:
     elif cmd == "campaign":
         args = [str(_small_campaign(tmp))]
     elif cmd == "bench":
-        args = _set_option(args, "--out", str(tmp / "b.json")) + ["--tmax", "2"]
+        # two configurations: every one compiles its own plant (minutes each); make bench runs all
+        args = _set_option(args, "--out", str(tmp / "b.json")) + ["--tmax", "2", "--only", "table_builtin,rigid_bem_rosco"]
     return [cmd, *args]
 
 

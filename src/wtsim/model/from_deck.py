@@ -31,7 +31,7 @@ import numpy as np
 from wtsim.errors import ConfigError
 from wtsim.model.deck import DeckData, read_deck
 from wtsim.model.discon_in import DisconIn, read_discon_in
-from wtsim.model.sizing.base import Sized, render_yaml
+from wtsim.model.sizing.base import Sized, given, render_yaml
 
 #: a DLL_FileName placeholder of the ROSCO example decks (the library is the packaged one)
 _ROSCO_LIB = "rosco:rosco/lib/libdiscon.so"
@@ -90,24 +90,24 @@ def baseline_section(d: DisconIn, deck: DeckData, cp_max: float, tsr_opt: float)
     else:
         k2_note = "VS_Rgn2K"
     return {
-        "corner_freq_rad_s": Sized(d.number("F_LPFCornerFreq"), "F_LPFCornerFreq"),
+        "corner_freq_rad_s": given(d.number("F_LPFCornerFreq"), "F_LPFCornerFreq"),
         "pc_kp_s": Sized(kp0, "k0 of GK = 1/(1 + theta/theta_K) fitted to PC_GS_KP"),
         "pc_ki": Sized(ki0, "PC_GS_KI at its first angle, referred to 0 pitch by GK"),
         "pc_kk_rad": Sized(thk, "theta_K fitted to PC_GS_KP"),
-        "pc_ref_speed_rad_s": Sized(rated, "PC_RefSpd"),
-        "pc_min_pitch_rad": Sized(d.number("PC_FinePit"), "PC_FinePit"),
-        "pc_max_pitch_rad": Sized(d.number("PC_MaxPit"), "PC_MaxPit"),
-        "pc_max_rate_rad_s": Sized(d.number("PC_MaxRat"), "PC_MaxRat"),
+        "pc_ref_speed_rad_s": given(rated, "PC_RefSpd"),
+        "pc_min_pitch_rad": given(d.number("PC_FinePit"), "PC_FinePit"),
+        "pc_max_pitch_rad": given(d.number("PC_MaxPit"), "PC_MaxPit"),
+        "pc_max_rate_rad_s": given(d.number("PC_MaxRat"), "PC_MaxRat"),
         "vs_rated_gen_speed_rad_s": Sized(0.99 * d.number("VS_RefSpd"),
                                           "0.99 VS_RefSpd (DISCON.F90: 1161.963 of 1173.7 rpm)"),
-        "vs_rated_power_w": Sized(d.number("VS_RtPwr") / deck.gen_efficiency,
+        "vs_rated_power_w": given(d.number("VS_RtPwr") / deck.gen_efficiency,
                                   "mechanical: VS_RtPwr / GenEff"),
-        "vs_max_torque_n_m": Sized(d.number("VS_MaxTq"), "VS_MaxTq"),
-        "vs_rgn2_k": Sized(float(k2), k2_note),
-        "vs_cut_in_speed_rad_s": Sized(w_min, "VS_MinOMSpd"),
+        "vs_max_torque_n_m": given(d.number("VS_MaxTq"), "VS_MaxTq"),
+        "vs_rgn2_k": (given if k2_note == "VS_Rgn2K" else Sized)(float(k2), k2_note),
+        "vs_cut_in_speed_rad_s": given(w_min, "VS_MinOMSpd"),
         "vs_rgn2_speed_rad_s": Sized(1.3 * w_min, "1.3 VS_MinOMSpd (DISCON.F90: 871 of 670 rpm)"),
         "vs_slip_pc": Sized(10.0, "DISCON.F90 VS_SlPc"),
-        "vs_max_rate_n_m_s": Sized(d.number("VS_MaxRat"), "VS_MaxRat"),
+        "vs_max_rate_n_m_s": given(d.number("VS_MaxRat"), "VS_MaxRat"),
         "vs_rgn3_min_pitch_rad": Sized(0.01745, "DISCON.F90 VS_Rgn3MP (1 deg)"),
     }
 
@@ -178,6 +178,7 @@ def derive_process(fst: str | Path, out_dir: Path | None = None) -> tuple[dict, 
     library = (Sized(_ref(lib, out_dir), "ServoDyn DLL_FileName") if lib.is_file() else
                Sized(_ROSCO_LIB, f"ServoDyn DLL_FileName {lib.name!r} is not a file: the installed ROSCO"))
     rated_speed = d.number("PC_RefSpd")
+    rated = rated_data(deck, d, perf_file)
     pc_rate = math.degrees(d.number("PC_MaxRat"))
     tsr = d.number("VS_TSRopt", 0.0) or lam_cp
     sections: dict = {
@@ -190,10 +191,10 @@ def derive_process(fst: str | Path, out_dir: Path | None = None) -> tuple[dict, 
             "layout": Sized("aerodyn_nodes", "the deck's AeroDyn blade nodes (like for like with OpenFAST)"),
         },
         "operation": {
-            "rated_power_w": Sized(d.number("VS_RtPwr"), "DISCON.IN VS_RtPwr"),
-            "rated_gen_speed_rad_s": Sized(rated_speed, f"DISCON.IN PC_RefSpd ({rated_speed * 30 / math.pi:.4g} rpm)"),
-            "min_gen_speed_rad_s": Sized(d.number("VS_MinOMSpd"), "DISCON.IN VS_MinOMSpd"),
-            "optimal_tsr": Sized(tsr, "DISCON.IN VS_TSRopt"),
+            "rated_power_w": given(d.number("VS_RtPwr"), "DISCON.IN VS_RtPwr"),
+            "rated_gen_speed_rad_s": given(rated_speed, f"DISCON.IN PC_RefSpd ({rated_speed * 30 / math.pi:.5g} rpm)"),
+            "min_gen_speed_rad_s": given(d.number("VS_MinOMSpd"), "DISCON.IN VS_MinOMSpd"),
+            "optimal_tsr": given(tsr, "DISCON.IN VS_TSRopt"),
             "cut_in_wind_m_s": Sized(3.0, "IEC design practice (all three reference turbines); override here"),
             "cut_out_wind_m_s": Sized(25.0, "IEC design practice (all three reference turbines); override here"),
         },
@@ -201,7 +202,7 @@ def derive_process(fst: str | Path, out_dir: Path | None = None) -> tuple[dict, 
             "model": Sized("torque_lag", "reduced converter model" + (
                 " (direct drive: the PMSG of a later issue)" if deck.direct_drive else "; dfig: report 4.5")),
             "torque_time_constant_s": Sized(0.02, "converter torque loop, reduced model"),
-            "max_torque_n_m": Sized(d.number("VS_MaxTq"), "DISCON.IN VS_MaxTq"),
+            "max_torque_n_m": given(d.number("VS_MaxTq"), "DISCON.IN VS_MaxTq"),
         },
         "pitch_actuator": {
             "natural_frequency_rad_s": Sized(300.0, "report example (eq. 3.75, Fig. 3.44)"),
@@ -217,15 +218,13 @@ def derive_process(fst: str | Path, out_dir: Path | None = None) -> tuple[dict, 
             "normal_stop_rate_deg_s": Sized(0.5 * min(20.0, pc_rate), "half the actuator's rate"),
             "startup_rate_deg_s": Sized(0.25 * min(20.0, pc_rate), "a quarter of the actuator's rate"),
         },
-        "shaft_brake": shaft_brake_section(deck, d),
+        "shaft_brake": shaft_brake_section(rated),
         "rosco": {
             "library": library,
             "param_file": Sized(_ref(deck.discon_in, out_dir), "ServoDyn DLL_InFile"),
         },
     }
-    sized = size_devices(rated_data(deck, d, perf_file))
-    if deck.direct_drive:       # the device plant still assumes a gearbox lubrication system
-        sized = {k: v for k, v in sized.items() if k not in ("devices", "thermal", "sensors")}
+    sized = size_devices(rated)
     sections.update({k: v for k, v in sized.items() if v})
     if deck.kind == "monopile":
         sections["kind"] = Sized("monopile", "SubDyn + HydroDyn (CompSub = 1)")
@@ -234,16 +233,15 @@ def derive_process(fst: str | Path, out_dir: Path | None = None) -> tuple[dict, 
     return sections, deck
 
 
-def shaft_brake_section(deck: DeckData, d: DisconIn) -> dict:
-    """The reduced shaft brake: the deck's (ServoDyn HSSBrTqF, HSSBrDT) where it describes
-    one, else sized as the NREL 5-MW's: 0.65 of the rated generator torque, 0.6 s."""
-    if deck.hss_brake_torque_n_m > 0 and 0 < deck.hss_brake_deploy_s <= 60:
-        return {"full_torque_n_m": Sized(deck.hss_brake_torque_n_m, "ServoDyn HSSBrTqF"),
-                "deploy_time_s": Sized(deck.hss_brake_deploy_s, "ServoDyn HSSBrDT")}
-    tq = d.number("VS_RtTq")
-    why = f"ServoDyn HSSBrDT = {deck.hss_brake_deploy_s:g} s: no brake described; "
-    return {"full_torque_n_m": Sized(0.65 * tq, why + "0.65 VS_RtTq (NREL 5-MW: 28.1 of 43.1 kN m)"),
-            "deploy_time_s": Sized(0.6, why + "NREL 5-MW HSSBrDT")}
+def shaft_brake_section(rated) -> dict:
+    """The reduced shaft brake (used without ``--devices``): the HSS brake's torque and
+    apply time (:mod:`wtsim.model.sizing.hss_brake`: the deck's ServoDyn HSSBrTqF, HSSBrDT
+    where it describes a brake, else sized)."""
+    from wtsim.model.sizing.hss_brake import apply_time, design_torque
+
+    (tq, tq_note), (ts, ts_note) = design_torque(rated), apply_time(rated)
+    return {"full_torque_n_m": (given if rated.hss_brake_torque_n_m else Sized)(tq, tq_note),
+            "deploy_time_s": (given if rated.hss_brake_deploy_s else Sized)(ts, ts_note)}
 
 
 def rated_wind_and_thrust(deck: DeckData, d: DisconIn, perf_file: Path) -> tuple[float, float]:
@@ -347,8 +345,8 @@ def substructure_section(deck: DeckData) -> dict:
     cd, ca = coef if coef else (1.0, 1.0)
     src = "HydroDyn" if coef else "HydroDyn unreadable: OC3 values"
     return {
-        "water_depth_m": Sized(float(deck.water_depth_m), "OpenFAST WtrDpth"),
-        "tower_base_elevation_m": Sized(deck.tower_base_height_m, "ElastoDyn TowerBsHt"),
+        "water_depth_m": given(float(deck.water_depth_m), "OpenFAST WtrDpth"),
+        "tower_base_elevation_m": given(deck.tower_base_height_m, "ElastoDyn TowerBsHt"),
         "pile_diameter_m": Sized(d_w / length, "SubDyn XsecD, length-weighted"),
         "pile_wall_thickness_m": Sized(t_w / length, "SubDyn XsecT, length-weighted (uniform pile, reduced)"),
         "pile_density_kg_m3": Sized(rho_w / length, "SubDyn MatDens"),

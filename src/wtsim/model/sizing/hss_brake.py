@@ -51,6 +51,12 @@ def design_torque(r: RatedData) -> tuple[float, str]:
                                                "NREL 5-MW HSSBrTqF / VS_RtTq)")
 
 
+def apply_time(r: RatedData) -> tuple[float, str]:
+    if r.hss_brake_deploy_s:
+        return r.hss_brake_deploy_s, "ServoDyn HSSBrDT"
+    return 0.6, "0.6 s: the deck gives none (NREL 5-MW HSSBrDT)"
+
+
 def size_hss_brake(r: RatedData) -> Group:
     """``devices.hss_brake`` (eqs 3.62-3.71)."""
     t, t_note = design_torque(r)
@@ -63,8 +69,7 @@ def size_hss_brake(r: RatedData) -> Group:
                         "class value, NREL 5-MW")
     motor, _ = pump_motor(pump)
     q = pump["rated_flow_m3_s"].v
-    apply_s, apply_note = ((r.hss_brake_deploy_s, "ServoDyn HSSBrDT") if r.hss_brake_deploy_s
-                           else (0.6, "0.6 s: the deck gives none (NREL 5-MW HSSBrDT)"))
+    apply_s, apply_note = apply_time(r)
     c_s, g_sl = LAW.system_capacity(q, PUMP_PRESSURE_PA)
     p_max = LAW.highest_pressure_pa()
     g_sv = c_s * math.log(p_max / (0.05 * BRAKE_ON_PA)) / (apply_s - LAW.valve_switch_s) - g_sl
