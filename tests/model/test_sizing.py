@@ -214,8 +214,7 @@ def test_iea15_direct_drive_sections_validate_and_derive(sized):
     v = values(s)
     d, t = v["devices"], v["thermal"]
     assert "gearbox" not in d and "gearbox_oil" not in d and "gearbox" not in t
-    # the schema still requires the gearbox sections (see the report on direct drives); every present
-    # section validates on its own
+    # every section validates on its own, and all together as the device file of a direct drive
     for k, cls in (("supply", P.SupplySpec), ("generator", P.GeneratorLossSpec),
                    ("generator_cooling", P.GeneratorCoolingSpec), ("yaw", P.YawSpec), ("hss_brake", P.HssBrakeSpec),
                    ("pitch_servo", P.PitchServoFullSpec), ("auxiliary_logic", P.AuxiliaryLogicSpec)):
@@ -226,6 +225,8 @@ def test_iea15_direct_drive_sections_validate_and_derive(sized):
     P.SensorsSection.model_validate(v["sensors"])
     assert not any(c["signal"].startswith("gbx_") for c in v["sensors"]["channels"])
     _derive_all(v)
+    from wtsim.model.process import DevicesFile
+    DevicesFile.model_validate({k: v[k] for k in ("devices", "thermal", "sensors")})
     # the water chain without the gearbox HEX: generator inlet = radiator outlet
     assert t["generator"]["rated_water_in_temp_k"] == d["generator_cooling"]["radiator"]["rated_out_temp_k"]
     assert t["generator"]["rated_water_out_temp_k"] == pytest.approx(

@@ -13,6 +13,10 @@ Temperatures are in kelvin (``_k``); pressures in Pa, flows in m^3/s, speeds in
 rad/s.  the ``devices:``, ``thermal:`` and ``sensors:`` sections of ``turbines/nrel5mw/process.yaml``
 hold the values for the NREL 5-MW.
 
+A direct drive (no gearbox) has no ``devices.gearbox``, ``devices.gearbox_oil`` and
+``thermal.gearbox``: its generator cooling water goes from the radiator straight to the
+generator jacket (no oil/water heat exchanger in the loop).
+
 The module holds the schemas only and imports no device: the check of the three
 sections together (the rated chain of the cooling circuits, which needs the heat
 exchanger's derivation) is :class:`wtsim.model.process.DevicesFile`, with the
@@ -394,9 +398,13 @@ class AuxiliaryLogicSpec(Params):
 
 
 class DevicesSection(Params):
+    """All peripheral devices.  A direct drive (no gearbox) has neither ``gearbox`` nor
+    ``gearbox_oil``: give both or neither."""
+
     supply: SupplySpec = SupplySpec()
-    gearbox: GearboxLossSpec
-    gearbox_oil: GearboxOilSpec
+    gearbox: GearboxLossSpec | None = Field(None, description="gearbox losses; none for a direct drive")
+    gearbox_oil: GearboxOilSpec | None = Field(
+        None, description="gearbox lubrication and cooling; none for a direct drive (with gearbox)")
     generator: GeneratorLossSpec
     generator_cooling: GeneratorCoolingSpec
     yaw: YawSpec
@@ -404,6 +412,19 @@ class DevicesSection(Params):
     pitch_servo: PitchServoFullSpec
     auxiliary_logic: AuxiliaryLogicSpec
     hydraulics_rate_s: float = Field(0.01, gt=0, le=1, description="step of the device blocks [s]")
+
+    @model_validator(mode="after")
+    def _gearbox_pair(self):
+        if (self.gearbox is None) != (self.gearbox_oil is None):
+            have, miss = ("gearbox", "gearbox_oil") if self.gearbox is not None else ("gearbox_oil", "gearbox")
+            raise ValueError(f"{miss} is missing: give gearbox and gearbox_oil together (a geared turbine "
+                             f"has both, a direct drive neither; {have} is given)")
+        return self
+
+    @property
+    def has_gearbox(self) -> bool:
+        """A geared drive train (``gearbox`` and ``gearbox_oil`` given), not a direct drive."""
+        return self.gearbox is not None
 
 
 # --------------------------------------------------------------------------- thermal (4.4)
@@ -494,11 +515,14 @@ class NacelleThermalSpec(Params):
 
 
 class ThermalSection(Params):
+    """The thermal networks.  ``gearbox`` goes with the devices' gearbox: none for a direct
+    drive (checked with the devices section, :class:`wtsim.model.process.DevicesFile`)."""
+
     ambient_temp_k: float = Field(gt=220, lt=340, description="outside air temperature (default scenario) [K]")
     rate_s: float = Field(1.0, gt=0, le=60, description="step of the thermal blocks [s]")
     brake_rate_s: float = Field(0.1, gt=0, le=60, description="step of the brake-disc block [s]")
     nacelle: NacelleThermalSpec
-    gearbox: GearboxThermalSpec
+    gearbox: GearboxThermalSpec | None = Field(None, description="gearbox thermal network; none for a direct drive")
     generator: GeneratorThermalSpec
     brake: BrakeThermalSpec
 

@@ -70,7 +70,9 @@ _DEVICE_FAULT_TARGETS = {
 def fault_parameters(faults, devices: bool = True) -> dict:
     """Scenario faults as the timed parameters of the blocks that carry them.
 
-    ``devices``: the peripheral devices are in the plant (device faults need them)."""
+    ``devices``: the peripheral devices are in the plant (device faults need them).
+    ``gearbox_faults``: the faults on the gearbox oil system, (index, kind, device) each,
+    which a turbine without a gearbox refuses (:func:`_check_gearbox_faults`)."""
     from wtsim.control.interface import MEAS, N_MEAS
     from wtsim.model.scenario import DEVICE_FAULT_KINDS, FAULT_DEVICES, device_fault_problem
     assert set(_DEVICE_FAULT_TARGETS) == {(k, d) for k, v in FAULT_DEVICES.items() for d in v}
@@ -81,6 +83,7 @@ def fault_parameters(faults, devices: bool = True) -> dict:
     dev: dict[str, dict] = {"gbx_oil": {}, "gen_cooling": {}, "yaw": {"drive_motor_failure_at_s": [inf] * 3},
                             "hss_brake": {}, "pitch": {"drive_failure_at_s": [inf] * 3}}
     trip = grid_loss = converter = inf
+    gearbox_faults: list[tuple[int, str, str | None]] = []    # (index, kind, device) on the gearbox oil system
     for i, f in enumerate(faults):
         if f.kind == "pitch_stuck":
             pitch["stuck_at_s"][f.blade - 1] = min(pitch["stuck_at_s"][f.blade - 1], f.at_s)
@@ -108,6 +111,8 @@ def fault_parameters(faults, devices: bool = True) -> dict:
             if not devices:
                 raise ConfigError(None, f"faults.{i}.kind", f"{f.kind} acts on the peripheral device models: "
                                   "run with the devices in the plant (--devices, or devices: true in the scenario)")
+            if f.kind == "filter_pollution" or _DEVICE_FAULT_TARGETS[(f.kind, f.device)][0] == "gbx_oil":
+                gearbox_faults.append((i, f.kind, f.device))
             if f.kind == "filter_pollution":
                 if "pollution_at_s" in dev["gbx_oil"]:
                     raise ConfigError(None, f"faults.{i}", "one filter_pollution fault per run "
@@ -124,7 +129,7 @@ def fault_parameters(faults, devices: bool = True) -> dict:
     dev = {b: {k: tuple(v) if isinstance(v, list) else v for k, v in d.items()} for b, d in dev.items()}
     return {"pitch": {k: tuple(v) for k, v in pitch.items()},
             "sensors": {k: tuple(v) for k, v in sens.items()}, "trip_at_s": trip, "converter_trip_at_s": converter,
-            "grid_loss_at_s": grid_loss, "devices": dev}
+            "grid_loss_at_s": grid_loss, "devices": dev, "gearbox_faults": tuple(gearbox_faults)}
 
 
 def _pitch(turbine, dt, th0, fx, devices: bool, aero_model: str) -> Block:
@@ -144,6 +149,35 @@ def _pitch(turbine, dt, th0, fx, devices: bool, aero_model: str) -> Block:
                           connect=connect)
 
 
+#: a turbine without a gearbox (direct drive): what the gearbox, its oil system and its
+#: heat exchanger gave the rest of the device plant, as constants (block ``no_gearbox``)
+NO_GEARBOX_SIGNALS = [
+    ("gbx_loss_torque_n_m", "N*m", 0.0, "no gearbox: no loss torque on the drive train"),
+    ("gbx_heat_to_nacelle_w", "W", 0.0, "no gearbox: no housing or bearing heat into the nacelle"),
+    ("hex_heat_loss_w", "W", 0.0, "no oil/water heat exchanger: no leakage heat"),
+    ("gbx_oil_pump_loss_w", "W", 0.0, "no gearbox oil pump: no drive losses"),
+    ("no_gearbox_oil_temp_k", "K", 0.0, "no gearbox oil: 0 K for the auxiliary logic and the protection (below "
+     "every switch and trip level: the oil pump never goes to high speed, the water pump follows the windings)"),
+    ("no_gearbox_oil_pressure_pa", "Pa", 0.0, "no gearbox oil circuit (the low-pressure trip needs the oil "
+     "pump at high speed, which never comes)"),
+    ("no_gearbox_oil_pump_high", "-", 0.0, "no gearbox oil pump: never at high speed"),
+]
+
+
+def _check_gearbox_faults(turbine, fx: dict) -> None:
+    """A fault on the gearbox oil system of a turbine without one: one ConfigError."""
+    if turbine.process.devices.gearbox is not None or not fx["gearbox_faults"]:
+        return
+    from wtsim.model.scenario import FAULT_DEVICES
+    i, kind, device = fx["gearbox_faults"][0]
+    what = f"{turbine.process.name} is a direct drive: no gearbox oil system"
+    if kind == "filter_pollution":
+        raise ConfigError(None, f"faults.{i}.kind", f"expected a fault of a device this turbine has ({what}, so no "
+                          f"oil filter); got {kind!r}")
+    have = [n for n in FAULT_DEVICES[kind] if _DEVICE_FAULT_TARGETS[(kind, n)][0] != "gbx_oil"]
+    raise ConfigError(None, f"faults.{i}.device", f"expected one of {', '.join(have)} ({what}); got {device!r}")
+
+
 def _devices(turbine, dt: float, initial_state: str, ambient_c: float, aero_model: str, fx: dict,
              dfig: bool = False) -> list[Block]:
     """Peripheral devices and thermal networks (report ch. 3, 4.4), cold start at ambient.
@@ -152,55 +186,58 @@ def _devices(turbine, dt: float, initial_state: str, ambient_c: float, aero_mode
     servo the reduced one (see :func:`_pitch`).  Coupled back into the plant: the
     gearbox loss torque (drive train or flexible structure), the yaw drive's nacelle
     angle (into the BEM's rotor yaw error) and, with the DFIG, its copper losses (into
-    the generator thermal network).  Timed device faults come from ``fx``."""
+    the generator thermal network).  Timed device faults come from ``fx``.
+
+    Without a gearbox (a direct drive: no ``devices.gearbox``) there are no gearbox loss,
+    oil-system and gearbox thermal blocks; the constants :data:`NO_GEARBOX_SIGNALS` stand
+    for what they gave the others (no loss torque, no heat), the generator's cooling water
+    comes straight from the radiator, and the brake acts on the rotor shaft (the deck's
+    gear ratio 1).  The device sections are checked together first
+    (:func:`wtsim.model.process.check_device_sections`)."""
     from wtsim.devices.auxiliary_logic import AuxiliaryLogicParams
     from wtsim.devices.aux_select import AutoAuxiliaryLogic, AuxCommandSelect, AuxSelectParams
     from wtsim.devices.brake import HssBrake, HssBrakeParams
-    from wtsim.devices.gearbox import GearboxLosses, GearboxLossParams, GearboxLubrication, GearboxLubricationParams
     from wtsim.devices.generator_cooling import (GeneratorCooling, GeneratorCoolingParams, GeneratorLosses,
                                                  GeneratorLossParams)
     from wtsim.devices.sensor_models import sensor_bank
     from wtsim.devices.yaw import YawParams, YawSystem
     from wtsim.dynamics.thermal.brake_thermal import BrakeThermal, BrakeThermalParams
-    from wtsim.dynamics.thermal.gearbox_thermal import GearboxThermal, GearboxThermalParams
     from wtsim.dynamics.thermal.generator_thermal import GeneratorThermal, GeneratorThermalParams
     from wtsim.dynamics.thermal.networks import NacelleThermal, NacelleThermalParams
+    from wtsim.model.process import check_device_sections
     from wtsim.sim.sources import constant
 
     proc = turbine.process
-    if proc.devices is None or proc.thermal is None or proc.sensors is None:
-        raise ConfigError(turbine.process_file, "devices", "--devices needs the devices, thermal and sensors sections")
+    check_device_sections(proc, turbine.process_file)
+    _check_gearbox_faults(turbine, fx)
     d, th = proc.devices, proc.thermal
+    geared = d.gearbox is not None
     fd = fx["devices"]                 # timed device faults, per block
     t0 = ambient_c + 273.15
     r_th = max(1, int(round(th.rate_s / dt)))
     r_brk = max(1, int(round(th.brake_rate_s / dt)))
     w = d.generator_cooling.water
     q = d.generator_cooling.pump.rated_flow_m3_s
+    # with the DFIG its own copper losses per phase heat the windings; without the gearbox
+    # HEX the cooling water enters the generator at the radiator outlet temperature
+    gen_connect = ({"gen_stator_cu_loss_w": "generator.stator_copper_loss_w",
+                    "gen_rotor_cu_loss_w": "generator.rotor_copper_loss_w"} if dfig else {}) | (
+        {} if geared else {"hex_water_out_temp_k": "gen_cooling.radiator_out_temp_k"})
     return [
         constant("ambient", [("ambient_temp_k", "K", t0, "ambient air temperature"),
                              ("yaw_load_torque_n_m", "N*m", 0.0, "aerodynamic yaw moment (rigid plant: 0)"),
                              ("blade_root_moment_n_m", "N*m", (0.0, 0.0, 0.0),
                               "root bending moment for the pitch bearings (table aerodynamics: none)")]),
-        GearboxLosses("gbx_losses", GearboxLossParams(spec=d.gearbox)),
-        GearboxLubrication("gbx_oil", GearboxLubricationParams(
-            spec=d.gearbox_oil, supply=d.supply, water=w, rated_water_flow_m3_s=q, step_s=dt,
-            initial_temp_k=t0, initial_running=False, **fd["gbx_oil"])),
-        GearboxThermal("gbx_thermal", GearboxThermalParams(
-            spec=th.gearbox.model_copy(update={"initial_temp_k": t0}), losses=d.gearbox, oil=d.gearbox_oil.oil,
-            rated_oil_flow_m3_s=d.gearbox_oil.pump.rated_flow_m3_s, step_s=dt), rate=r_th),
+        *(_gearbox_blocks(d, th, dt, t0, r_th, fd) if geared else [constant("no_gearbox", NO_GEARBOX_SIGNALS)]),
         GeneratorLosses("gen_losses", GeneratorLossParams(spec=d.generator)),
         GeneratorCooling("gen_cooling", GeneratorCoolingParams(
             spec=d.generator_cooling, supply=d.supply, step_s=dt, initial_temp_k=t0, initial_running=False,
             **fd["gen_cooling"])),
         GeneratorThermal("gen_thermal", GeneratorThermalParams(
             spec=th.generator.model_copy(update={"initial_temp_k": t0}), losses=d.generator, water=w,
-            rated_water_flow_m3_s=q, step_s=dt), rate=r_th,
-            # with the DFIG its own copper losses per phase heat the windings
-            connect={"gen_stator_cu_loss_w": "generator.stator_copper_loss_w",
-                     "gen_rotor_cu_loss_w": "generator.rotor_copper_loss_w"} if dfig else None),
+            rated_water_flow_m3_s=q, step_s=dt), rate=r_th, connect=gen_connect or None),
         NacelleThermal("nacelle", NacelleThermalParams(spec=th.nacelle, step_s=dt, initial_temp_k=t0), rate=r_th),
-        HssBrake("hss_brake", HssBrakeParams(spec=d.hss_brake, supply=d.supply, gear_ratio=d.gearbox.gear_ratio,
+        HssBrake("hss_brake", HssBrakeParams(spec=d.hss_brake, supply=d.supply, gear_ratio=turbine.deck.gearbox_ratio,
                                              step_s=dt, initial_pressure_pa=1.5e7,
                                              initial_pressurised=initial_state != "parked",   # parked: applied
                                              **fd["hss_brake"])),
@@ -209,27 +246,47 @@ def _devices(turbine, dt: float, initial_state: str, ambient_c: float, aero_mode
             hss_inertia_kg_m2=d.hss_brake.hss_inertia_kg_m2, step_s=dt, initial_temp_k=t0), rate=r_brk),
         YawSystem("yaw", YawParams(spec=d.yaw, supply=d.supply, step_s=dt, initial_pressure_pa=1.5e7,
                                    initial_wind_direction_rad=0.0, **fd["yaw"])),
-        AutoAuxiliaryLogic("aux", AuxiliaryLogicParams(spec=d.auxiliary_logic, step_s=dt), rate=10),
+        AutoAuxiliaryLogic("aux", AuxiliaryLogicParams(spec=d.auxiliary_logic, step_s=dt), rate=10,
+                           connect=None if geared else {"gbx_oil_sump_temp_k": "no_gearbox.no_gearbox_oil_temp_k"}),
         AuxCommandSelect("aux_select", AuxSelectParams()),
         sensor_bank("aux_sensors", proc.sensors, dt),
     ]
 
 
-_BEM_TABLES: dict = {}
+def _gearbox_blocks(d, th, dt: float, t0: float, r_th: int, fd: dict) -> list[Block]:
+    """The gearbox's loss model, its lubrication and cooling system (with the oil/water
+    heat exchanger in the generator's water loop) and its thermal network (report 3.2, 4.4)."""
+    from wtsim.devices.gearbox import GearboxLosses, GearboxLossParams, GearboxLubrication, GearboxLubricationParams
+    from wtsim.dynamics.thermal.gearbox_thermal import GearboxThermal, GearboxThermalParams
+    w = d.generator_cooling.water
+    q = d.generator_cooling.pump.rated_flow_m3_s
+    return [
+        GearboxLosses("gbx_losses", GearboxLossParams(spec=d.gearbox)),
+        GearboxLubrication("gbx_oil", GearboxLubricationParams(
+            spec=d.gearbox_oil, supply=d.supply, water=w, rated_water_flow_m3_s=q, step_s=dt,
+            initial_temp_k=t0, initial_running=False, **fd["gbx_oil"])),
+        GearboxThermal("gbx_thermal", GearboxThermalParams(
+            spec=th.gearbox.model_copy(update={"initial_temp_k": t0}), losses=d.gearbox, oil=d.gearbox_oil.oil,
+            rated_oil_flow_m3_s=d.gearbox_oil.pump.rated_flow_m3_s, step_s=dt), rate=r_th),
+    ]
+
+
+#: the grid of the BEM's rotor performance surface for the initial operating point
+BEM_TABLE_TSR = np.arange(2.0, 14.0 + 1e-9, 0.25)
+BEM_TABLE_PITCH_RAD = np.radians(np.arange(-2.0, 40.0 + 1e-9, 0.5))
 
 
 def _with_bem_table(turbine):
     """The turbine with its rotor performance surface computed by the BEM model (used
-    for the initial operating point, so that a BEM run starts at its own equilibrium)."""
+    for the initial operating point, so that a BEM run starts at its own equilibrium):
+    computed once for the deck, the process file's ``aero`` section and the code, then
+    read from the disk cache (:func:`~wtsim.dynamics.aero.cp_table.cached_cp_table`)."""
     import dataclasses
-    from wtsim.dynamics.aero.cp_table import compute_cp_table
-    key = (turbine.process_file, turbine.process.aero)
-    if key not in _BEM_TABLES:
-        tsr = np.arange(2.0, 14.0 + 1e-9, 0.25)
-        pitch = np.radians(np.arange(-2.0, 40.0 + 1e-9, 0.5))
-        spec = turbine.process.aero
-        _BEM_TABLES[key] = compute_cp_table(turbine, tsr, pitch, layout=spec.layout, n_elements=spec.n_elements)
-    return dataclasses.replace(turbine, performance=_BEM_TABLES[key])
+    from wtsim.dynamics.aero.cp_table import cached_cp_table
+    spec = turbine.process.aero
+    perf = cached_cp_table(turbine, BEM_TABLE_TSR, BEM_TABLE_PITCH_RAD, layout=spec.layout,
+                           n_elements=spec.n_elements, key=spec)
+    return dataclasses.replace(turbine, performance=perf)
 
 
 def _sensors(aero_model: str, flexible: bool, dt: float, seed: int, fx: dict) -> Block:
@@ -299,11 +356,12 @@ def _generator(turbine, op, fx, grid: str | None, model: str | None, devices: bo
 
     With the devices in the plant the gearbox losses are modelled there, so the
     generator's share of the deck's overall efficiency (ServoDyn GenEff times ElastoDyn
-    GBoxEff) is GenEff GBoxEff / eta_gearbox,rated."""
+    GBoxEff) is GenEff GBoxEff / eta_gearbox,rated; without a gearbox (direct drive) it
+    is GenEff."""
     proc, deck = turbine.process, turbine.deck
     model = model or proc.generator.model
     eta = deck.gen_efficiency
-    if devices:
+    if devices and proc.devices is not None and proc.devices.gearbox is not None:
         eta = deck.gen_efficiency * deck.gearbox_efficiency / proc.devices.gearbox.rated_efficiency
     from wtsim.dynamics.electric.converter_status import ConverterStatus, ConverterStatusParams
     from wtsim.external.grid import Grid, GridParams, grid_params_from_spec
@@ -345,10 +403,16 @@ def _protection(turbine, devices: bool) -> Block:
     from wtsim.sim.sources import constant
     if devices:
         sp = turbine.process.supervisor
+        # without a gearbox the oil inputs are the no_gearbox constants (0 K, 0 Pa, pump never
+        # at high speed): the oil temperature and low-oil-pressure trips cannot fire
+        geared = turbine.process.devices is None or turbine.process.devices.gearbox is not None
         return DeviceProtection("protection", ProtectionParams(
             max_gbx_oil_temp_k=sp.max_gbx_oil_temp_c + 273.15,
             max_gen_winding_temp_k=sp.max_gen_winding_temp_c + 273.15,
-            min_gbx_oil_pressure_pa=sp.min_gbx_oil_pressure_bar * 1e5))
+            min_gbx_oil_pressure_pa=sp.min_gbx_oil_pressure_bar * 1e5), connect=None if geared else {
+                "meas_gbx_oil_sump_temp_k": "no_gearbox.no_gearbox_oil_temp_k",
+                "meas_gbx_oil_pressure_pa": "no_gearbox.no_gearbox_oil_pressure_pa",
+                "gbx_oil_pump_high": "no_gearbox.no_gearbox_oil_pump_high"})
     return constant("no_devices", [("protection_trip_code", "-", 0.0, "no device protection in this plant"),
                                    ("nacelle_yaw_rad", "rad", 0.0, "no yaw drive: the nacelle stays at yaw 0")])
 

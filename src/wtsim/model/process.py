@@ -156,7 +156,8 @@ class SubstructureSpec(Strict):
 
 
 class DevicesFile(Params):
-    """The ``devices:``, ``thermal:`` and ``sensors:`` sections, validated together."""
+    """The ``devices:``, ``thermal:`` and ``sensors:`` sections, validated together
+    (:func:`device_sections_problem`)."""
 
     devices: DevicesSection
     thermal: ThermalSection
@@ -164,27 +165,54 @@ class DevicesFile(Params):
 
     @model_validator(mode="after")
     def _rated_chain(self):
+        bad = _pairing_problem(self)
+        if bad:
+            raise ValueError(f"{bad[0]}: {bad[1]}")
         bad = rated_chain_mismatches(self)
         if bad:
             raise ValueError("rated cooling chain inconsistent: " + "; ".join(bad))
         return self
 
 
-def rated_chain_mismatches(f: DevicesFile, tol_k: float = 0.05) -> list[str]:
-    """The rated temperatures the device and thermal sections must share.
+#: signal prefixes of the gearbox, its oil system and its oil/water heat exchanger
+GEARBOX_SIGNAL_PREFIXES = ("gbx_", "hex_")
 
-    Gearbox sump = HEX oil inlet; HEX oil outlet = gearbox oil inlet; HEX water
-    outlet (derived, eq 3.32) = generator water inlet; generator water outlet =
-    radiator inlet; radiator outlet = HEX water inlet; nacelle = HEX surrounding.
-    Returns one message per mismatch larger than ``tol_k``.
-    """
+
+def _pairing_problem(f) -> tuple[str, str] | None:
+    """(key, problem) if the gearbox entries of ``f.devices`` and ``f.thermal`` do not go
+    together, or a turbine without a gearbox measures a gearbox signal; else None."""
+    d, t = f.devices, f.thermal
+    if d.gearbox is None and t.gearbox is not None:
+        return "thermal.gearbox", ("expected none: the devices section has no gearbox (a direct drive), so there "
+                                   "is no gearbox thermal network; got a gearbox section")
+    if d.gearbox is not None and t.gearbox is None:
+        return "thermal.gearbox", "required key is missing (the thermal network of devices.gearbox)"
+    if d.gearbox is None:
+        for i, c in enumerate(f.sensors.channels if f.sensors is not None else ()):
+            if c.signal.startswith(GEARBOX_SIGNAL_PREFIXES):
+                return f"sensors.channels.{i}.signal", (
+                    "expected a signal of a turbine without a gearbox (no gbx_* or hex_* signals; the generator "
+                    f"water inlet is radiator_out_temp_k); got {c.signal!r}")
+    return None
+
+
+def _chain_pairs(f) -> list[tuple[str, float, str, float]]:
+    """(key, value, key it must equal, that value) of the rated cooling chain."""
+    d, t = f.devices, f.thermal
+    gc = d.generator_cooling
+    if d.gearbox_oil is None:            # direct drive: radiator -> generator jacket -> radiator
+        return [
+            ("thermal.generator.rated_water_in_temp_k", t.generator.rated_water_in_temp_k,
+             "devices.generator_cooling.radiator.rated_out_temp_k", gc.radiator.rated_out_temp_k),
+            ("thermal.generator.rated_water_out_temp_k", t.generator.rated_water_out_temp_k,
+             "devices.generator_cooling.radiator.rated_in_temp_k", gc.radiator.rated_in_temp_k),
+        ]
     from wtsim.devices.gearbox import derive_heat_exchanger  # local: the device kernels load on use
 
-    d, t = f.devices, f.thermal
     hx = d.gearbox_oil.heat_exchanger
     hxd = derive_heat_exchanger(hx, d.gearbox_oil.oil, d.gearbox_oil.pump.rated_flow_m3_s,
-                                d.generator_cooling.water, d.generator_cooling.pump.rated_flow_m3_s)
-    pairs = [
+                                gc.water, gc.pump.rated_flow_m3_s)
+    return [
         ("thermal.gearbox.rated_oil_temp_k", t.gearbox.rated_oil_temp_k,
          "devices.gearbox_oil.heat_exchanger.rated_oil_in_temp_k", hx.rated_oil_in_temp_k),
         ("thermal.gearbox.rated_oil_in_temp_k", t.gearbox.rated_oil_in_temp_k,
@@ -192,15 +220,53 @@ def rated_chain_mismatches(f: DevicesFile, tol_k: float = 0.05) -> list[str]:
         ("thermal.generator.rated_water_in_temp_k", t.generator.rated_water_in_temp_k,
          "HEX water outlet derived by eq 3.32", hxd.rated_water_out_temp_k),
         ("thermal.generator.rated_water_out_temp_k", t.generator.rated_water_out_temp_k,
-         "devices.generator_cooling.radiator.rated_in_temp_k", d.generator_cooling.radiator.rated_in_temp_k),
-        ("devices.generator_cooling.radiator.rated_out_temp_k", d.generator_cooling.radiator.rated_out_temp_k,
+         "devices.generator_cooling.radiator.rated_in_temp_k", gc.radiator.rated_in_temp_k),
+        ("devices.generator_cooling.radiator.rated_out_temp_k", gc.radiator.rated_out_temp_k,
          "devices.gearbox_oil.heat_exchanger.rated_water_in_temp_k", hx.rated_water_in_temp_k),
         ("thermal.gearbox.rated_surrounding_temp_k", t.gearbox.rated_surrounding_temp_k,
          "devices.gearbox_oil.heat_exchanger.rated_surrounding_temp_k", hx.rated_surrounding_temp_k),
         ("thermal.generator.rated_surrounding_temp_k", t.generator.rated_surrounding_temp_k,
          "thermal.gearbox.rated_surrounding_temp_k", t.gearbox.rated_surrounding_temp_k),
     ]
-    return [f"{a} = {va:.3f} K but {b} = {vb:.3f} K" for a, va, b, vb in pairs if abs(va - vb) > tol_k]
+
+
+def rated_chain_mismatches(f: DevicesFile, tol_k: float = 0.05) -> list[str]:
+    """The rated temperatures the device and thermal sections must share.
+
+    Geared: gearbox sump = HEX oil inlet; HEX oil outlet = gearbox oil inlet; HEX water
+    outlet (derived, eq 3.32) = generator water inlet; generator water outlet =
+    radiator inlet; radiator outlet = HEX water inlet; nacelle = HEX surrounding.
+    Direct drive (no gearbox): generator water inlet = radiator outlet; generator water
+    outlet = radiator inlet.  Returns one message per mismatch larger than ``tol_k``.
+    """
+    return [f"{a} = {va:.3f} K but {b} = {vb:.3f} K" for a, va, b, vb in _chain_pairs(f) if abs(va - vb) > tol_k]
+
+
+def device_sections_problem(f, tol_k: float = 0.05) -> tuple[str, str] | None:
+    """(key, problem) of the first inconsistency of the ``devices``, ``thermal`` and
+    ``sensors`` sections of ``f`` (a :class:`DevicesFile` or a :class:`ProcessFile` with
+    the three sections), or None: the gearbox entries together, no gearbox signal
+    measured without a gearbox, the rated cooling chain."""
+    bad = _pairing_problem(f)
+    if bad is not None:
+        return bad
+    for a, va, b, vb in _chain_pairs(f):
+        if abs(va - vb) > tol_k:
+            return a, (f"expected {vb:.3f} K, the rated cooling chain's {b} (within {tol_k:g} K); "
+                       f"got {va:.3f} K")
+    return None
+
+
+def check_device_sections(proc: "ProcessFile", file) -> None:
+    """The device sections of a process file checked together for a plant with the
+    devices: one :class:`~wtsim.errors.ConfigError` naming ``file`` and the key."""
+    for key in ("devices", "thermal", "sensors"):
+        if getattr(proc, key) is None:
+            raise ConfigError(file, key, "required key is missing: --devices needs the devices, thermal and "
+                              "sensors sections")
+    bad = device_sections_problem(proc)
+    if bad is not None:
+        raise ConfigError(file, *bad)
 
 
 class ShaftBrakeSpec(Strict):

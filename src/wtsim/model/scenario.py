@@ -43,6 +43,10 @@ the plant (``devices: true`` or ``--devices``); ``device`` names what fails (see
 * ``filter_pollution``: the gearbox oil filter's pollution becomes ``value``
   (0..10, R_filt (1 + value)) at ``at_s`` (0: from the start).
 
+A turbine without a gearbox (a direct drive) has no gearbox oil pump, pump motor or
+filter: those faults are refused when its plant is built (one ConfigError naming the
+fault and the devices it has).
+
 ``pitch_stuck`` and ``pitch_runaway`` act on the reduced pitch servo and, with
 the devices, on the full pitch servo.
 """

@@ -7,10 +7,8 @@ the ``devices``, ``thermal``, ``sensors`` and ``electrical`` sections of a proce
 file (``electrical`` is ``None`` for a direct drive, whose PMSG is a later issue).
 
 A direct drive's sections have no ``devices.gearbox``, ``devices.gearbox_oil`` and
-``thermal.gearbox``: every section present validates on its own, but
-:class:`~wtsim.devices.params.DevicesSection` and ``ThermalSection`` still require the
-gearbox entries, and the plant's device assembly expects them, until direct drives are
-supported with ``--devices`` (what that needs is listed in the sizing report).
+``thermal.gearbox``: the device plant then has no gearbox lubrication system and the
+generator's cooling water runs from the radiator straight to the generator.
 
 The auxiliary logic (:class:`wtsim.devices.params.AuxiliaryLogicSpec`) switches on
 the chain's temperatures and the brake hydraulics' pressures: oil pump to high speed
