@@ -17,9 +17,23 @@ __all__ = ["structure_from_deck", "structure_from_turbine", "TORSION_LOCK"]
 TORSION_LOCK = 1e4   # torsion stiffness factor of blade_torsion="elastodyn"
 
 
-#: stiffness factor of a component whose ElastoDyn DOFs are switched off (rigid: its modes lie
-#: 100 times higher in frequency, far above the reduced basis and the controller's band)
+#: stiffness factor of a tower or blade whose ElastoDyn DOFs are switched off (rigid: its modes
+#: lie 100 times higher in frequency, far above the reduced basis and the controller's band)
 DOF_LOCK = 1e4
+#: torsion frequency of a drive train whose DrTrDOF is off: far above the controller's band
+#: and the blade modes, below the 50 Hz Nyquist frequency of the 100 Hz step (a factor on the
+#: shaft spring alone would put a direct drive's 30 Hz torsion mode at 3 kHz, where the
+#: generator speed the controller reads carries its aliased noise)
+DRIVETRAIN_LOCK_HZ = 20.0
+
+
+def drivetrain_lock_factor(deck) -> float:
+    """The factor on ``DTTorSpr`` that puts the drive-train torsion mode (the rotor against the
+    generator on the shaft spring, omega^2 = k (1/J_rotor + 1/(N^2 J_gen))) at
+    :data:`DRIVETRAIN_LOCK_HZ`, or 1 if it lies higher already."""
+    n = deck.gearbox_ratio
+    w2 = deck.shaft_stiffness_n_m_rad * (1.0 / deck.rotor_inertia_kg_m2 + 1.0 / (n * n * deck.gen_inertia_kg_m2))
+    return max(1.0, (2 * np.pi * DRIVETRAIN_LOCK_HZ) ** 2 / w2)
 
 
 def locked_dofs(deck) -> frozenset[str]:
@@ -99,7 +113,7 @@ def structure_from_deck(deck, n_blade_elements: int = 14, n_tower_elements: int 
     dt = DrivetrainComponent(
         hub_mass_kg=_f(ed, "HubMass"), hub_inertia_kg_m2=_f(ed, "HubIner"),
         gen_inertia_hss_kg_m2=_f(ed, "GenIner"), gearbox_ratio=_f(ed, "GBRatio"),
-        shaft_stiffness_n_m_rad=_f(ed, "DTTorSpr") * (DOF_LOCK if "drivetrain" in locked else 1.0),
+        shaft_stiffness_n_m_rad=_f(ed, "DTTorSpr") * (drivetrain_lock_factor(deck) if "drivetrain" in locked else 1.0),
         shaft_damping_n_m_s_rad=_f(ed, "DTTorDmp"),
         generator=generator)
     nac = NacelleComponent(
