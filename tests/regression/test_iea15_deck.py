@@ -32,7 +32,7 @@ def _settled(res, tmax):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("wind, structure", [(8.0, "rigid"), (18.0, "rigid"), (14.0, "linear")])
+@pytest.mark.parametrize("wind, structure", [(8.0, "rigid"), (18.0, "rigid"), (5.0, "linear"), (14.0, "linear")])
 def test_iea15_settles_on_its_operating_curve(iea15, wind, structure, tmp_path):
     d = read_discon_in(iea15.deck.discon_in)
     res = simulate(make_run(turbine=str(FST), controller="rosco", wind=str(wind), tmax=150.0,
@@ -45,8 +45,9 @@ def test_iea15_settles_on_its_operating_curve(iea15, wind, structure, tmp_path):
         assert m["RotSpeed"] == pytest.approx(rated_rpm, rel=0.005)
         assert m["GenPwr"] == pytest.approx(d.number("VS_RtPwr") / 1e3, rel=0.01)
         assert 5.0 < m["BldPitch1"] < 25.0
-    else:   # region 2: the tip-speed ratio of ROSCO's tuning at the hub wind
+    else:   # below rated: the tip-speed ratio of ROSCO's tuning, held within the speed range
         R = iea15.deck.tip_radius_m * np.cos(iea15.deck.precone_rad)
-        tsr = m["RotSpeed"] * math.pi / 30 * R / wind
-        assert tsr == pytest.approx(d.number("VS_TSRopt"), rel=0.05)
-        assert 0.3 * d.number("VS_RtPwr") / 1e3 < m["GenPwr"] < d.number("VS_RtPwr") / 1e3
+        w_min = d.number("VS_MinOMSpd") * 30 / math.pi
+        expected = min(max(d.number("VS_TSRopt") * wind / R * 30 / math.pi, w_min), rated_rpm)
+        assert m["RotSpeed"] == pytest.approx(expected, rel=0.05)
+        assert 0.05 * d.number("VS_RtPwr") / 1e3 < m["GenPwr"] < d.number("VS_RtPwr") / 1e3
