@@ -71,3 +71,25 @@ def test_sea_option_runs_the_monopile_and_is_recorded(tmp_path):
     r = CliRunner().invoke(app, ["run", "--controller", "builtin", "--sea", "6,10", "--tmax", "5",
                                  "--out", str(tmp_path / "onshore"), "--no-plot"])
     assert r.exit_code == 2 and "substructure" in r.output
+
+
+def test_run_reports_stepping_and_end_to_end_times_with_their_split(tmp_path):
+    """summary.json and the final line: the stepping's and the end-to-end real-time
+    factor, and the split of the end-to-end time, whose parts add up to it."""
+    import time
+    t0 = time.perf_counter()
+    r = CliRunner().invoke(app, ["run", "--controller", "builtin", "--aero", "rotor_effective", "--wind", "8",
+                                 "--tmax", "2", "--out", str(tmp_path)])
+    wall = time.perf_counter() - t0
+    assert r.exit_code == 0, r.output
+    s = json.loads((tmp_path / "summary.json").read_text())
+    split = s["time_split"]
+    assert set(split) == {"imports_s", "model_build_s", "compile_s", "stepping_s", "writing_s"}
+    assert all(v >= 0.0 for v in split.values()), split
+    e2e = s["end_to_end_time_s"]
+    assert sum(split.values()) == pytest.approx(e2e, abs=1e-6)
+    assert split["stepping_s"] == s["wall_time_s"] and s["wall_time_s"] <= e2e <= wall
+    assert s["end_to_end_real_time_factor"] == pytest.approx(s["sim_time_s"] / e2e)
+    assert (tmp_path / "plot.png").is_file()
+    line = r.output.splitlines()[0]
+    assert "of stepping" in line and f"{e2e:.2f} s end to end" in line and "compile" in line

@@ -11,9 +11,11 @@ log with its traceback, exit code 3.
 """
 from __future__ import annotations
 
+import gc
 import json
 import math
 import sys
+import time
 from pathlib import Path
 from typing import Optional
 
@@ -23,11 +25,24 @@ from rich.console import Console
 from rich.markup import escape
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
+import wtsim
 from wtsim.errors import ConfigError, ControllerError, WiringError
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="wtsim: real-time process simulator of a complete wind turbine.")
 err = Console(stderr=True)
+
+#: the start of the ``wtsim`` process's command [s, ``time.perf_counter()``], set by
+#: :func:`main`: the package's import, the first thing the process did
+_main_started_s: float | None = None
+
+
+def _command_start() -> float:
+    """When this command started (``time.perf_counter()``), from which a run's end-to-end
+    time counts: in the ``wtsim`` process (:func:`main`) the package's import, the
+    imports being part of the command; a command invoked in another program's process
+    (``app`` called by the tests) starts now."""
+    return _main_started_s if _main_started_s is not None else time.perf_counter()
 
 
 def _fail(msg: str, code: int) -> None:
@@ -68,7 +83,6 @@ def _internal_error(e: BaseException, log: Path, recorded: str = "") -> None:
 def error_log_path(command: str) -> Path:
     """Where a command's internal-error traceback goes (``~/.cache/wtsim/logs``)."""
     import os
-    import time
     base = Path(os.environ.get("WTSIM_LOG_DIR", Path.home() / ".cache" / "wtsim" / "logs"))
     return base / f"{time.strftime('%Y%m%d-%H%M%S')}-{command}-{os.getpid()}.log"
 
@@ -81,8 +95,9 @@ def _build_run(options: dict, file: Path | None = None, defaults: dict | None = 
     return run_from_options(options, base, file, defaults)
 
 
-def _execute(run_desc, out: Path) -> None:
-    """Run, plot, report; the exit code says how the run ended."""
+def _execute(run_desc, out: Path, started_s: float) -> None:
+    """Run, plot, report; the exit code says how the run ended.  ``started_s``: the
+    command's start (:func:`_command_start`)."""
     from wtsim.session import simulate
 
     progress = Progress(TextColumn("[bold]t = {task.completed:7.1f} / {task.total:.0f} s"), BarColumn(),
@@ -102,20 +117,17 @@ def _execute(run_desc, out: Path) -> None:
                             f"load {100 * s['cpu_load']:.1f} %")
                 progress.update(task, completed=t, rtf=text)
 
-            res = simulate(run_desc, out, progress=cb)
+            res = simulate(run_desc, out, progress=cb, plot=True, started_s=started_s)
     except (ConfigError, WiringError) as e:
         _fail(str(e), 2)
     except ControllerError as e:
         _fail(str(e), 1)
-    plot = run_desc.output.plot
-    if plot and res.data.shape[0] > 1:
-        from wtsim.io.plots import plot_main_channels
-        plot_main_channels(res.names, res.units, res.data, res.out_dir / "plot.png",
-                           title=f"{res.summary.get('turbine')} - {res.summary.get('controller')} - "
-                                 f"wind {run_desc.wind.spec}")
+    plot = run_desc.output.plot and res.data.shape[0] > 1
     s = res.summary
-    print(f"{s['status']}: {res.sim_time_s:.2f} s simulated in {res.wall_time_s:.2f} s "
-          f"({s['real_time_factor']:.0f}x real time; controller {res.controller_time_s:.2f} s)")
+    split = ", ".join(f"{k[:-2].replace('_', ' ')} {v:.2f} s" for k, v in s["time_split"].items())
+    print(f"{s['status']}: {res.sim_time_s:.2f} s simulated in {res.wall_time_s:.2f} s of stepping "
+          f"({s['real_time_factor']:.0f}x real time; controller {res.controller_time_s:.2f} s), "
+          f"{s['end_to_end_time_s']:.2f} s end to end ({s['end_to_end_real_time_factor']:.1f}x: {split})")
     print(f"outputs: {res.out_file}  {res.summary_file}" + (f"  {res.out_dir / 'plot.png'}" if plot else ""))
     if "realtime" in s:
         r = s["realtime"]
@@ -185,14 +197,15 @@ def run(
     ambient: Optional[float] = typer.Option(None, help="ambient temperature [degC; default 10] (with --devices)"),
 ) -> None:
     """Run one closed-loop simulation and write wtsim.out, summary.json, run.yaml and plot.png."""
-    options = {k: v for k, v in locals().items() if k not in ("scenario", "from_", "out")}
+    started_s = _command_start()
+    options = {k: v for k, v in locals().items() if k not in ("scenario", "from_", "out", "started_s")}
     if scenario is not None and from_ is not None:
         _fail("--from: give a scenario file or --from, not both", 2)
     try:
         run_desc = _build_run(options, scenario if scenario is not None else from_)
     except ConfigError as e:
         _fail(str(e), 2)
-    _execute(run_desc, out)
+    _execute(run_desc, out, started_s)
 
 
 #: ``wtsim serve``: the simulated turbine for controllers in other processes, in real time
@@ -225,7 +238,8 @@ def serve(
     """Serve the simulated turbine to controllers in other processes or on a PLC:
     the UDP lockstep bridge for the feedback controller and a Modbus TCP server for
     supervisory logic, in real time by default."""
-    options = {k: v for k, v in locals().items() if k != "out"}
+    started_s = _command_start()
+    options = {k: v for k, v in locals().items() if k not in ("out", "started_s")}
     defaults = dict(SERVE_DEFAULTS)
     if modbus == "":                 # no Modbus server
         defaults["modbus"], options["modbus"] = None, None
@@ -233,7 +247,7 @@ def serve(
         run_desc = _build_run(options, defaults=defaults)
     except ConfigError as e:
         _fail(str(e), 2)
-    _execute(run_desc, out)
+    _execute(run_desc, out, started_s)
 
 
 @app.command()
@@ -437,6 +451,8 @@ def bench(
 def main() -> None:
     """The ``wtsim`` command: bad input is one line and exit 2 (in the commands); an error of
     wtsim's own is one line naming the log that holds its traceback, exit 3."""
+    global _main_started_s
+    _main_started_s = wtsim.IMPORTED_AT_S
     try:
         app()
     except KeyboardInterrupt:
@@ -447,6 +463,11 @@ def main() -> None:
             _internal_error(e, error_log_path(cmd))
         except typer.Exit as ex:
             sys.exit(ex.exit_code)
+    finally:
+        # the command is done: the interpreter's exit would search the million objects
+        # of the modules (numba's, pydantic's) for reference cycles, several times over
+        # (0.5 s); frozen, they are left to the operating system
+        gc.freeze()
 
 
 if __name__ == "__main__":

@@ -10,24 +10,19 @@ cache.  ``$NUMBA_CACHE_DIR``, if set, is respected as given.
 """
 from __future__ import annotations
 
-import hashlib
 import os
 import sys
-from functools import lru_cache
 from pathlib import Path
+
+from wtsim import derived_cache
 
 __all__ = ["cache_base", "configure_numba_cache", "source_digest"]
 
 
-@lru_cache(maxsize=1)
 def source_digest() -> str:
-    """SHA-256 (first 16 hex digits) over the paths and contents of the package's .py files."""
-    root = Path(__file__).resolve().parent
-    h = hashlib.sha256()
-    for f in sorted(root.rglob("*.py")):
-        h.update(f.relative_to(root).as_posix().encode())
-        h.update(f.read_bytes())
-    return h.hexdigest()[:16]
+    """SHA-256 (first 16 hex digits) over the paths and contents of the package's .py files
+    (:func:`wtsim.derived_cache.source_digest` of the whole package)."""
+    return derived_cache.source_digest()
 
 
 def cache_base() -> Path:

@@ -3,6 +3,17 @@
 Shared by the CLI, the benchmarks and the tests.  Whatever happens (normal end,
 Ctrl-C, a controller failure, a numerical error), the rows simulated so far are
 in ``<out>/wtsim.out`` and ``summary.json`` says how the run ended.
+
+``summary.json`` times the run two ways: the stepping alone (``wall_time_s``,
+``real_time_factor``) and end to end (``end_to_end_time_s``,
+``end_to_end_real_time_factor``: from the start of the command, or of :func:`simulate`,
+to the outputs written), with the split of the end-to-end time in ``time_split``:
+``imports_s`` (the command's start up to the run's: its imports and options),
+``model_build_s`` (turbine, plant and diagram, the BEM surface and working points
+read from their cache or computed), ``compile_s`` (the step functions compiled or
+loaded from numba's cache, and the per-block cost calibration, which loads each
+block's own kernels), ``stepping_s`` and ``writing_s`` (the out file closed, the
+statistics, ``run.yaml``, ``plot.png``).  The parts add up to the whole.
 """
 from __future__ import annotations
 
@@ -47,11 +58,16 @@ class RunResult:
 
 
 def simulate(run: Run, out_dir: str | Path = "runs/latest", turbine: Turbine | None = None,
-             progress=None) -> RunResult:
+             progress=None, *, plot: bool = False, started_s: float | None = None) -> RunResult:
     """Run ``run`` into ``out_dir``; see the module docstring.  ``turbine``: the loaded
     turbine of ``run.turbine`` when the caller has it (e.g. with a process section
-    replaced), else it is loaded here.  ``run.seed`` seeds every random source."""
+    replaced), else it is loaded here.  ``run.seed`` seeds every random source.
+    ``plot``: also write ``plot.png`` if ``run.output.plot`` asks for it (the CLI's
+    runs; matplotlib is imported only then).  ``started_s``: ``time.perf_counter()`` at
+    the start of the command, from which the end-to-end time counts (default: now)."""
     t_start = time.time()
+    t_entry = time.perf_counter()
+    started_s = t_entry if started_s is None else float(started_s)
     if turbine is None:
         turbine = load_turbine(run.turbine)
     out_dir = Path(out_dir)
@@ -74,7 +90,9 @@ def simulate(run: Run, out_dir: str | Path = "runs/latest", turbine: Turbine | N
     rows = DiskRows(out_dir, len(channels) + 1, int(round(tmax / plant.dt)) // every + 2)
     rec = Recorder(diagram, channels, every=every, capacity=25 if realtime else 8192, sink=writer, keep=rows)
     sim = Simulation(diagram, rec)
+    t_costs = time.perf_counter()
     costs = block_costs_us(diagram)
+    compile_s = diagram.compile_time_s + (time.perf_counter() - t_costs)
     rt_stats = None
     status, error = "completed", None
     log = out_dir / "controller.log"
@@ -110,10 +128,11 @@ def simulate(run: Run, out_dir: str | Path = "runs/latest", turbine: Turbine | N
     except Exception as e:  # noqa: BLE001 - recorded, then re-raised by the caller
         status, error = "failed", e
     finally:
+        t_stepped = time.perf_counter()
         rec.flush()
         writer.close()
         diagram.close()
-    wall = time.perf_counter() - t_wall0
+    wall = t_stepped - t_wall0
     data = rec.data()
     names, units = rec.names, rec.units
     sim_t = sim.t
@@ -173,9 +192,26 @@ def simulate(run: Run, out_dir: str | Path = "runs/latest", turbine: Turbine | N
     elif data.shape[0]:
         stats = channel_stats(data[:, 0], data, names, units, float(data[0, 0]))
         summary_extra["stats_from_s"] = float(data[0, 0])
+    late_error = None               # of the other outputs: raised once the summary is written
+    try:
+        write_run_yaml(run, out_dir / "run.yaml")
+        if plot and run.output.plot and data.shape[0] > 1:
+            from wtsim.io.plots import plot_main_channels
+            plot_main_channels(names, units, data, out_dir / "plot.png",
+                               title=f"{turbine.process.name} - {plant.controller_label} - wind {run.wind.spec}")
+    except BaseException as e:  # noqa: BLE001 - the summary still says how the run ended
+        late_error = e
+    t_written = time.perf_counter()
+    e2e = t_written - started_s
+    summary_extra["end_to_end_time_s"] = e2e
+    summary_extra["end_to_end_real_time_factor"] = sim_t / e2e if e2e > 0 else math.inf
+    summary_extra["time_split"] = {
+        "imports_s": t_entry - started_s, "model_build_s": t_wall0 - t_entry - compile_s, "compile_s": compile_s,
+        "stepping_s": wall, "writing_s": t_written - t_stepped}
     summary_file = out_dir / "summary.json"
     write_summary(summary_file, stats, summary_extra)
-    write_run_yaml(run, out_dir / "run.yaml")
+    if late_error is not None:
+        raise late_error
     import json
     summary = json.loads(summary_file.read_text())
     return RunResult(out_dir, out_file, summary_file, status, sim_t, wall, ctrl_s,

@@ -32,3 +32,18 @@ def test_plot_errors(tmp_path):
         plot_main_channels(["Time", "X"], ["s", "-"], np.column_stack([t, t]), tmp_path / "b.png")
     with pytest.raises(ValueError, match="shape"):
         plot_main_channels(["Time", "GenPwr"], ["s", "kW"], t[:, None], tmp_path / "c.png")
+
+
+def test_envelope_keeps_the_extremes_of_a_long_series():
+    from wtsim.io.plots import MAX_POINTS, envelope
+    t = np.arange(100_003) * 0.01
+    y = np.sin(t)
+    y[54_321] = 7.0                                # one spike, one dip, one gap
+    y[77_777] = -3.0
+    y[12_345] = np.nan
+    te, ye = envelope(t, y)
+    assert te.size <= MAX_POINTS and np.all(np.diff(te) >= 0.0)
+    assert np.nanmax(ye) == 7.0 and np.nanmin(ye) == -3.0 and np.isnan(ye).any()
+    assert te[0] == t[0] and te[-1] <= t[-1]
+    short = np.arange(10.0)
+    assert envelope(short, short)[1] is short      # a short series is drawn as it is

@@ -26,7 +26,6 @@ explicitly allowed.
 """
 from __future__ import annotations
 
-import asyncio
 import threading
 
 import numpy as np
@@ -137,6 +136,7 @@ class ModbusServer:
         self._holding = [0] * n_holding
         self._coils = [False] * n_coils
         self._n_coils, self._n_holding = n_coils, n_holding
+        import asyncio                   # the server's alone: every plant has the operator panel
         self._loop = asyncio.new_event_loop()
         self._started = threading.Event()
         self._error: BaseException | None = None
@@ -171,6 +171,7 @@ class ModbusServer:
             [SimData(0, count=len(self._inputs), values=0, datatype=DataType.REGISTERS)]))
 
     def _serve(self) -> None:
+        import asyncio
         asyncio.set_event_loop(self._loop)
         self._loop.run_until_complete(self._main())
 
@@ -201,6 +202,7 @@ class ModbusServer:
 
     def close(self) -> None:
         if self.server is not None and self._loop.is_running():
+            import asyncio
             fut = asyncio.run_coroutine_threadsafe(self.server.shutdown(), self._loop)
             try:
                 fut.result(5.0)

@@ -109,8 +109,6 @@ def make_wind_block(turbine, spec: str, tmax: float, seed: int = 0, shear_exp: f
     ``rotor_speed``: mean wind [m/s] -> nominal rotor speed [rad/s] of the rotationally
     sampled turbulence (``turbulent:``, ``.bts``; the model's steady operating schedule,
     :func:`wtsim.model.operating_point.nominal_rotor_speed`)."""
-    from wtsim.external.blade_wind import BladeEffectiveWind
-
     s = str(spec).strip()
     low = s.lower()
     yaw = math.radians(yaw_error_deg)
@@ -118,6 +116,7 @@ def make_wind_block(turbine, spec: str, tmax: float, seed: int = 0, shear_exp: f
     horizon = max(float(tmax), 60.0) + 1.0
     try:
         if low.startswith("turbulent:"):
+            from wtsim.external.blade_wind import BladeEffectiveWind
             o = parse_turbulent(s)
             blk = BladeEffectiveWind.from_spec(
                 turbine, o["mean"], o["class"], seed=o["seed"] + 1000 * seed, tmax=horizon, dt=dt,
@@ -127,11 +126,13 @@ def make_wind_block(turbine, spec: str, tmax: float, seed: int = 0, shear_exp: f
         if low.endswith(".bts"):
             if not Path(s).is_file():
                 raise ConfigError(s, "--wind", "TurbSim file not found")
+            from wtsim.external.blade_wind import BladeEffectiveWind
             blk = BladeEffectiveWind.from_bts(turbine, s, yaw_error_rad=yaw,
                                               shear_exp=0.0 if shear_exp is None else shear_exp,
                                               rotor_speed=rotor_speed)
             return blk, float(blk.params.info.get("mean_m_s", 0.0)) or _hub0(blk)
         if low.split(":", 1)[0].rstrip("+-").split("-")[0] in EVENTS and ":" in low:
+            from wtsim.external.blade_wind import BladeEffectiveWind
             from wtsim.external.turbulence.iec_events import event_from_spec
             d = 2.0 * turbine.deck.tip_radius_m
             ev = event_from_spec(s, d, turbine.deck.hub_height_m)
@@ -147,6 +148,7 @@ def make_wind_block(turbine, spec: str, tmax: float, seed: int = 0, shear_exp: f
     up = wind_params_from_spec(s)
     if shear_exp is None and yaw_error_deg == 0.0:
         return UniformWind("wind", up), up.speed_m_s[0]
+    from wtsim.external.blade_wind import BladeEffectiveWind
     from wtsim.external.turbulence.iec_events import WindEvent
     import numpy as np
     n = len(up.time_s)

@@ -18,7 +18,6 @@ from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
-from scipy.optimize import brentq
 
 from wtsim.dynamics.aero.rotor_table import rotor_coefficients
 
@@ -66,6 +65,7 @@ def steady_operating_point(turbine, wind_m_s: float) -> OperatingPoint:
         elif f(fine) <= 0:      # at rated speed the rotor just reaches the rated torque at fine pitch
             th = fine
         else:
+            from scipy.optimize import brentq    # here only: scipy.optimize takes 0.3 s to import
             th = brentq(f, fine, th_hi, xtol=1e-8)
         return OperatingPoint(U, om, float(th), target, target * d.gearbox_efficiency / N, "3")
     return OperatingPoint(U, om, float(fine), float(q), float(q) * d.gearbox_efficiency / N, region)

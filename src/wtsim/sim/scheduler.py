@@ -40,6 +40,7 @@ import importlib.util
 import inspect
 import os
 import sys
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -299,11 +300,14 @@ class Diagram:
             "",
         ])
         self.source = src
+        t0 = time.perf_counter()
         self._module = _load_generated(src, [b.output_kernel for b in blocks]
                                        + [b.update_kernel for b in blocks])
         self.py_blocks = [b for b in blocks if b.python_update]
         self.request_blocks = [b for b in blocks if b.request_state is not None]
         self._warm_up()
+        #: wall time [s] of compiling the step functions, or of loading them from the cache
+        self.compile_time_s = time.perf_counter() - t0
 
     def _warm_up(self) -> None:
         """Compile (or load from the cache) every generated function now, on copies,

@@ -667,28 +667,27 @@ def ring_integral(x: float) -> float:
     """I(x) = int_0^{2 pi} (1 - x cos psi) / (1 + x^2 - 2 x cos psi)^{3/2} dpsi, 0 <= x < 1.
 
     4 pi R times the axial velocity that a ring vortex of radius R and unit
-    circulation induces in its own plane at radius r = x R (Biot-Savart).
-    Integrated numerically (adaptive quadrature, split at the peak near psi = 0)."""
-    from scipy.integrate import quad
-
+    circulation induces in its own plane at radius r = x R (Biot-Savart).  In closed
+    form: with D = 1 + x^2 - 2 x cos psi the integrand is 1/(2 sqrt D) + (1 - x^2)/(2 D^{3/2}),
+    whose integrals are complete elliptic integrals of parameter m = 4 x / (1 + x)^2:
+    I = 2 K(m) / (1 + x) + 2 E(m) / (1 - x), K and E by the arithmetic-geometric mean
+    (Abramowitz & Stegun 17.6), to round-off also near the tip where quadrature loses
+    digits."""
     x = float(x)
     if not 0.0 <= x < 1.0:
         raise ValueError("ring_integral needs 0 <= x < 1")
-
-    def f(psi):
-        c = math.cos(psi)
-        return (1.0 - x * c) / (1.0 + x * x - 2.0 * x * c) ** 1.5
-
-    import warnings
-
-    from scipy.integrate import IntegrationWarning
-
-    cut = min(np.pi, 20.0 * (1.0 - x) + 1e-3)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", IntegrationWarning)   # round-off limit near x -> 1
-        v1 = quad(f, 0.0, cut, limit=400, epsabs=0.0, epsrel=1e-10)[0]
-        v2 = quad(f, cut, np.pi, limit=400, epsabs=0.0, epsrel=1e-10)[0] if cut < np.pi else 0.0
-    return 2.0 * (v1 + v2)
+    m = 4.0 * x / (1.0 + x) ** 2
+    a, b = 1.0, (1.0 - x) / (1.0 + x)              # AGM(1, sqrt(1 - m))
+    c_sum, w = 0.5 * m, 0.5                        # sum of 2^(n-1) c_n^2, c_0^2 = m
+    for _ in range(60):
+        if a - b <= 4e-16 * a:
+            break
+        c = 0.5 * (a - b)
+        a, b = 0.5 * (a + b), math.sqrt(a * b)
+        w *= 2.0
+        c_sum += w * c * c
+    k = 0.5 * math.pi / a
+    return 2.0 * k / (1.0 + x) + 2.0 * k * (1.0 - c_sum) / (1.0 - x)
 
 
 def fa_weighting(x) -> np.ndarray:

@@ -21,20 +21,31 @@ quasi-steady (the static polars, as CCBlade): the closed-loop BEM's unsteady air
 model (:mod:`wtsim.dynamics.aero.bem`) has a steady state of its own, with a C_P
 about 5 % lower at TSR 7.4 on the NREL 5-MW, which this surface does not include.
 
+:func:`cached_cp_table` computes a surface once and then reads it from the disk cache
+(:mod:`wtsim.derived_cache`), keyed by the deck's values it is computed from, its grid,
+its options and the source of the code that computes it.
+
 References: ROSCO toolbox (``rosco/toolbox/turbine.py``, ``utilities.py``), NREL
 CCBlade (``ccblade.py``), Ning 2014, Buhl 2005.
 """
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
 
+from wtsim import derived_cache
 from wtsim.dynamics.aero import bem_steady as K
 from wtsim.dynamics.aero.blade import blade_stations_from_deck, discretise_blade, polar_table_from_deck
 from wtsim.io.rotor_performance import RotorPerformance, write_rotor_performance
 
-__all__ = ["compute_cp_table", "compute_cp_table_with_states", "write_cp_table", "parse_range_spec"]
+__all__ = ["compute_cp_table", "compute_cp_table_with_states", "cached_cp_table", "write_cp_table",
+           "parse_range_spec"]
+
+#: the code a surface is computed by (package folders and files): a change to it computes
+#: the cached surfaces afresh
+SOURCE = ("dynamics/aero", "numerics", "io/rotor_performance.py")
 
 
 def parse_range_spec(spec: str) -> np.ndarray:
@@ -123,6 +134,33 @@ def compute_cp_table(turbine, tsr_grid, pitch_grid_rad, wind_m_s: float = 11.4, 
     on the tip radius is solved as CCBlade does, which ROSCO's tables come from; True:
     AeroDyn's a = 1 there, as the time-domain BEM block, :func:`wtsim.dynamics.aero.bem.fixed_induction`)."""
     return compute_cp_table_with_states(turbine, tsr_grid, pitch_grid_rad, wind_m_s, **options)[0]
+
+
+def cached_cp_table(turbine, tsr_grid, pitch_grid_rad, wind_m_s: float = 11.4, *, key=None,
+                    **options) -> RotorPerformance:
+    """:func:`compute_cp_table`, computed once and then read from the disk cache
+    (``$WTSIM_CACHE_DIR/aero``, :mod:`wtsim.derived_cache`).
+
+    The cache key: the deck's values the surface is computed from (its AeroDyn, AeroDyn
+    blade and ElastoDyn inputs as parsed, and the quantities derived from them), the grid,
+    the wind speed, the options, ``key`` (what else the caller's surface stands for, e.g.
+    the process file's ``aero`` section) and the source of :data:`SOURCE`."""
+    deck = turbine.deck
+    inputs = ({f.name: getattr(deck, f.name) for f in dataclasses.fields(deck) if f.name not in ("fst_file", "raw")},
+              {k: deck.raw.get(k) for k in ("AeroDyn", "AeroDynBlade", "ElastoDyn")})
+    tsr, pitch = np.array(tsr_grid, dtype=float), np.array(pitch_grid_rad, dtype=float)
+    name = derived_cache.digest(inputs, tsr, pitch, float(wind_m_s), options, key,
+                                derived_cache.source_digest(*SOURCE))
+    path = derived_cache.cache_dir("aero") / f"cp-{name}.npz"
+    stored = derived_cache.load_cached(path)
+    if stored is None:
+        perf = compute_cp_table(turbine, tsr, pitch, wind_m_s, **options)
+        derived_cache.store_cached(path, {f.name: getattr(perf, f.name) for f in dataclasses.fields(perf)})
+        return perf
+    perf = RotorPerformance(**stored)
+    for a in (perf.pitch_rad, perf.tsr, perf.wind_m_s, perf.cp, perf.ct, perf.cq):
+        a.setflags(write=False)
+    return perf
 
 
 def write_cp_table(turbine, tsr_spec: str = "2:14:0.25", pitch_spec: str = "-1:20:0.5",

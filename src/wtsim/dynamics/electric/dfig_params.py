@@ -57,9 +57,6 @@ from typing import Annotated
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from wtsim.dynamics.electric.dfig import DFIGParams, dfig_output, pack_dfig_params
-from wtsim.dynamics.electric.dfig_control import steady_state
-
 
 LeakagePu = Annotated[float, Field(gt=0.0, le=0.5)]
 ResistancePu = Annotated[float, Field(ge=0.0, le=0.1)]
@@ -173,6 +170,9 @@ def derive_dfig_params(spec: ElectricalSpec, *, max_torque_n_m: float, initial_t
     transformer on its own rating (LV-referred), the cable referred to the LV side by
     a = V_HV/V_LV (R/a^2, L/a^2, C a^2).  DC capacitance C = 2 H S_c / V_dc^2, chopper
     resistance V_on^2 / (fraction * S_c)."""
+    # the block's modules (compiled kernels) only for a plant with the DFIG: every run
+    # reads this section of the process file
+    from wtsim.dynamics.electric.dfig import DFIGParams
     wb = spec.omega_base_rad_s
     zb = spec.impedance_base_ohm
     lb = zb / wb
@@ -246,6 +246,8 @@ def _with_rated_efficiency(pr, spec: ElectricalSpec, eta: float, w_rated: float 
     friction and windage (scaling with speed^2) and stray load loss (scaling with
     torque^2), by ``core_loss_share`` and ``stray_load_share`` (stated assumption:
     the three of the same order, a third each, for a MW-class machine)."""
+    from wtsim.dynamics.electric.dfig import dfig_output, pack_dfig_params
+    from wtsim.dynamics.electric.dfig_control import steady_state
     w = float(w_rated if w_rated is not None else spec.synchronous_speed_rad_s)
     p_mech = spec.rated_power_w / eta
     p = pack_dfig_params(pr)

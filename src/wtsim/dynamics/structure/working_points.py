@@ -64,15 +64,14 @@ speed and the pair drove each other unstable (emergency stop at 16 m/s: 39 rpm, 
 deflection 50 m; ``test_flexible_stop_from_full_load_stays_physical``).
 
 Cache: the set is stored as ``.npz`` under ``$WTSIM_CACHE_DIR/structure`` (or
-``~/.cache/wtsim/structure``), keyed by a SHA-256 hash of the structural data,
-the working-point triples, the mean loads, the options and the code version.
+``~/.cache/wtsim/structure``; :mod:`wtsim.derived_cache`), keyed by a digest of the
+structural data, the deck's aerodynamic data, the working-point triples, the options
+and the source of the code that builds it.
 
 References: report section 4.1.4; Van Loan 1978 (ZOH); Bir 2008 (MBC).
 """
 from __future__ import annotations
 
-import hashlib
-import os
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -80,6 +79,7 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
+from wtsim import derived_cache
 from wtsim.dynamics.structure.assembly import (aero_load_matrix, assemble, component_damping, equilibrium,
                                               mean_aero_loads)
 from wtsim.dynamics.structure.components import StructureData
@@ -105,9 +105,8 @@ class WorkingPoint:
 
 
 def cache_dir() -> Path:
-    d = os.environ.get("WTSIM_CACHE_DIR")
-    base = Path(d) if d else Path.home() / ".cache" / "wtsim"
-    return base / "structure"
+    """Where the sets are cached (:func:`wtsim.derived_cache.cache_dir`)."""
+    return derived_cache.cache_dir("structure")
 
 
 # ------------------------------------------------------------------ the grid
@@ -199,9 +198,8 @@ class WorkingPointSet:
         return np.array([i for i, n in enumerate(self.input_names) if n == name], dtype=np.int64)
 
     # ---------------------------------------------------------- persistence
-    def save(self, path) -> Path:
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
+    def to_arrays(self) -> dict[str, np.ndarray]:
+        """The set as named arrays (the ``.npz`` file's content)."""
         arr = dict(F=self.F, G=self.G, C=self.C, D=self.D, ebar=self.ebar, etabar=self.etabar,
                    dev_dn=self.dev_dn, dev_up=self.dev_up, input_triples=self.input_triples,
                    output_slot=self.output_slot, output_triples=self.output_triples,
@@ -212,21 +210,26 @@ class WorkingPointSet:
                    counts=np.array([self.n_startup, self.n_partial, self.n_full]), dt=np.array(self.dt))
         for k, v in self.meta.items():
             arr["meta_" + k] = np.asarray(v)
-        tmp = path.with_suffix(f".{os.getpid()}.tmp.npz")      # concurrent builders (test workers)
-        np.savez_compressed(tmp, **arr)
-        os.replace(tmp, path)
-        return path
+        return arr
+
+    @classmethod
+    def from_arrays(cls, z) -> "WorkingPointSet":
+        """The set of :meth:`to_arrays`'s arrays."""
+        pts = [WorkingPoint(float(a), float(b), float(c), str(r)) for (a, b, c), r in zip(z["pts"], z["regimes"])]
+        meta = {k[5:]: (v.item() if v.ndim == 0 else v) for k, v in z.items() if k.startswith("meta_")}
+        c = z["counts"]
+        return cls(pts, float(z["dt"]), z["F"], z["G"], z["C"], z["D"], z["ebar"], z["etabar"],
+                   z["dev_dn"], z["dev_up"], [str(s) for s in z["input_names"]], z["input_triples"],
+                   [str(s) for s in z["output_names"]], z["output_slot"], z["output_triples"],
+                   [str(s) for s in z["state_names"]], int(c[0]), int(c[1]), int(c[2]), meta)
+
+    def save(self, path) -> Path:
+        """Write the set to ``path`` (``.npz``, whole or not at all)."""
+        return derived_cache.save_npz(path, self.to_arrays())
 
     @classmethod
     def load(cls, path) -> "WorkingPointSet":
-        with np.load(path, allow_pickle=False) as z:
-            pts = [WorkingPoint(float(a), float(b), float(c), str(r)) for (a, b, c), r in zip(z["pts"], z["regimes"])]
-            meta = {k[5:]: (z[k].item() if z[k].ndim == 0 else z[k]) for k in z.files if k.startswith("meta_")}
-            c = z["counts"]
-            return cls(pts, float(z["dt"]), z["F"], z["G"], z["C"], z["D"], z["ebar"], z["etabar"],
-                       z["dev_dn"], z["dev_up"], [str(s) for s in z["input_names"]], z["input_triples"],
-                       [str(s) for s in z["output_names"]], z["output_slot"], z["output_triples"],
-                       [str(s) for s in z["state_names"]], int(c[0]), int(c[1]), int(c[2]), meta)
+        return cls.from_arrays(derived_cache.load_npz(path))
 
 
 #: the packages whose source builds the set: the structure, the BEM equilibria and the numerics
@@ -236,23 +239,10 @@ _SOURCE_DIRS = ("dynamics/structure", "dynamics/aero", "numerics")
 def _hash(sd, turbine, points, options) -> str:
     """Cache key: structural data, aerodynamic data of the deck, working points, options and the
     source of the modules that build the set (so that a code change invalidates the cache)."""
-    h = hashlib.sha256()
-    h.update(VERSION.encode())
-    h.update(sd.fingerprint())
     raw = turbine.deck.raw
-    for key in ("AeroDyn", "AeroDynBlade"):
-        h.update(repr(raw.get(key)).encode())
-    h.update(np.array([turbine.deck.air_density_kg_m3]).tobytes())
-    for p in points:
-        h.update(np.array([p.wind_m_s, p.omega_rad_s, p.pitch_rad]).tobytes())
-        h.update(p.regime.encode())
-    h.update(repr(sorted(options.items())).encode())
-    root = Path(__file__).resolve().parents[2]
-    for rel in _SOURCE_DIRS:
-        for f in sorted((root / rel).glob("*.py")):
-            h.update(f.name.encode())
-            h.update(f.read_bytes())
-    return h.hexdigest()[:24]
+    return derived_cache.digest(VERSION, sd.fingerprint(), {k: raw.get(k) for k in ("AeroDyn", "AeroDynBlade")},
+                                turbine.deck.air_density_kg_m3, points, options,
+                                derived_cache.source_digest(*_SOURCE_DIRS))
 
 
 def _steady_deviation(A, B, c_speed, d_eps, d_omega):
@@ -288,11 +278,9 @@ def build_working_points(turbine, points: list, dt: float | None = None, *,
                    unsteady_airfoil=ua, aero_layout=layout)
     key = _hash(sd, turbine, pts, options)
     path = cache_dir() / f"wps-{key}.npz"
-    if cache and path.is_file():
-        try:
-            return WorkingPointSet.load(path)
-        except Exception:       # a corrupt cache file is rebuilt
-            pass
+    stored = derived_cache.load_cached(path) if cache else None
+    if stored is not None:
+        return WorkingPointSet.from_arrays(stored)
     from wtsim.dynamics.aero.bem_block import BEMAero
 
     aero = BEMAero.from_turbine(turbine, n_elements=sd.blade.n_elements, dynamic_inflow=False,
@@ -396,10 +384,7 @@ def build_working_points(turbine, points: list, dt: float | None = None, *,
         output_triples=np.array(blade_triples(pm.output_blade, pm.output_slot, pm.output_names), dtype=np.int64),
         state_names=state_names, n_startup=counts[0], n_partial=counts[1], n_full=counts[2], meta=meta)
     if cache:
-        try:
-            wps.save(path)
-        except OSError:
-            pass
+        derived_cache.store_cached(path, wps.to_arrays())
     return wps
 
 
