@@ -95,7 +95,7 @@ def _build_run(options: dict, file: Path | None = None, defaults: dict | None = 
     return run_from_options(options, base, file, defaults)
 
 
-def _execute(run_desc, out: Path, started_s: float) -> None:
+def _execute(run_desc, out: Path, started_s: float, file: Path | None = None) -> None:
     """Run, plot, report; the exit code says how the run ended.  ``started_s``: the
     command's start (:func:`_command_start`)."""
     from wtsim.session import simulate
@@ -118,7 +118,11 @@ def _execute(run_desc, out: Path, started_s: float) -> None:
                 progress.update(task, completed=t, rtf=text)
 
             res = simulate(run_desc, out, progress=cb, plot=True, started_s=started_s)
-    except (ConfigError, WiringError) as e:
+    except ConfigError as e:
+        if e.file is None and file is not None and str(e.key or "").startswith(("faults", "commands")):
+            e = ConfigError(file, e.key, e.problem)      # a scenario's entry refused by the plant
+        _fail(str(e), 2)
+    except WiringError as e:
         _fail(str(e), 2)
     except ControllerError as e:
         _fail(str(e), 1)
@@ -205,7 +209,7 @@ def run(
         run_desc = _build_run(options, scenario if scenario is not None else from_)
     except ConfigError as e:
         _fail(str(e), 2)
-    _execute(run_desc, out, started_s)
+    _execute(run_desc, out, started_s, scenario if scenario is not None else from_)
 
 
 #: ``wtsim serve``: the simulated turbine for controllers in other processes, in real time

@@ -184,7 +184,7 @@ def test_gearbox_oil_fault_in_a_scenario_is_one_line_and_exit_2(fst, tmp_path):
     r = CliRunner().invoke(app, ["run", str(p), "--out", str(tmp_path / "o")])
     out = r.output.strip()
     assert r.exit_code == 2, out
-    assert len(out.splitlines()) == 1 and out.startswith("error: "), out
+    assert len(out.splitlines()) == 1 and out.startswith(f"error: {p}: faults.0.device: "), out
     assert "faults.0.device: expected one of generator_water_pump, yaw_brake_pump, hss_brake_pump" in out
     assert out.endswith("got 'gearbox_oil_pump'") and "Traceback" not in out
     assert not (tmp_path / "o" / "wtsim.out").exists()

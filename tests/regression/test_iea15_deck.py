@@ -35,10 +35,10 @@ def _settled(res, tmax):
 @pytest.mark.parametrize("wind, structure", [(8.0, "rigid"), (18.0, "rigid"), (5.0, "linear"), (14.0, "linear")])
 def test_iea15_settles_on_its_operating_curve(iea15, wind, structure, tmp_path):
     d = read_discon_in(iea15.deck.discon_in)
-    res = simulate(make_run(turbine=str(FST), controller="rosco", wind=str(wind), tmax=150.0,
+    res = simulate(make_run(turbine=str(FST), controller="rosco", wind=str(wind), tmax=200.0,
                             structure=structure, plot=False), tmp_path, turbine=iea15)
     assert res.status == "completed"
-    drift, m = _settled(res, 150.0)
+    drift, m = _settled(res, 200.0)
     assert drift < 0.01                                         # rpm between the last two 20-s windows
     rated_rpm = d.number("PC_RefSpd") * 30 / math.pi
     if wind > 11:

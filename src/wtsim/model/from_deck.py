@@ -127,22 +127,21 @@ def baseline_params(turbine):
 def computed_performance_table(deck: DeckData, out_dir: Path | None) -> Path:
     """The BEM's Cp/Ct/Cq table of the deck (``wtsim cp-table``'s grid) for a deck whose
     DISCON.IN names none that exists: beside the process file (``wtsim init``) or in the
-    cache, keyed by the deck's bytes (``--turbine DECK.fst``)."""
-    import hashlib
+    cache, keyed by the deck's aerodynamic data and the BEM's source
+    (``--turbine DECK.fst``)."""
     from types import SimpleNamespace
 
+    from wtsim import derived_cache
     from wtsim.dynamics.aero.cp_table import write_cp_table
-    from wtsim.dynamics.structure.working_points import cache_dir
 
     if out_dir is not None:
         path = out_dir / "Cp_Ct_Cq.txt"
     else:
-        h = hashlib.sha256()
-        for f in sorted(deck.fst_file.parent.rglob("*")):
-            if f.is_file() and f.suffix.lower() in (".fst", ".dat", ".txt", ".in"):
-                h.update(f.name.encode())
-                h.update(f.read_bytes())
-        path = cache_dir().parent / "performance" / f"{h.hexdigest()[:24]}.txt"
+        raw = deck.raw
+        key = derived_cache.digest(raw.get("AeroDyn"), raw.get("AeroDynBlade"), raw.get("ElastoDyn"),
+                                   deck.air_density_kg_m3,
+                                   derived_cache.source_digest("dynamics/aero", "numerics", "io/rotor_performance.py"))
+        path = derived_cache.cache_dir("performance") / f"cp-{key[:24]}.txt"
     if not path.is_file():
         path.parent.mkdir(parents=True, exist_ok=True)
         write_cp_table(SimpleNamespace(deck=deck), out=path,
