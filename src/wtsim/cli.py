@@ -468,6 +468,7 @@ def main() -> None:
         except typer.Exit as ex:
             sys.exit(ex.exit_code)
     finally:
+        _main_started_s = None          # a later command in this process (tests) starts anew
         # the command is done: the interpreter's exit would search the million objects
         # of the modules (numba's, pydantic's) for reference cycles, several times over
         # (0.5 s); frozen, they are left to the operating system

@@ -356,7 +356,8 @@ def test_parameter_validation_rejects_inconsistent_control_design():
 
 
 def test_bench_electrical_reports_both_models():
-    r = bench_electrical(seconds=0.2)
+    r = bench_electrical(ElectricalSpec(**RATED), rated_gen_speed_rad_s=122.9096, gen_efficiency=0.944,
+                         max_torque_n_m=47402.91, seconds=0.2)       # the NREL 5-MW's rated point
     for name in ("full", "reduced"):
         m = r["models"][name]
         assert m["wall_s_per_simulated_s"] > 0 and m["real_time_factor"] > 0
