@@ -16,7 +16,7 @@ aero:
 
 operation:
   rated_power_w: 2800000.0                      # DISCON.IN VS_RtPwr
-  rated_gen_speed_rad_s: 122.90967              # DISCON.IN PC_RefSpd (1174 rpm)
+  rated_gen_speed_rad_s: 122.90967              # DISCON.IN PC_RefSpd (1173.7 rpm)
   min_gen_speed_rad_s: 37.63564                 # DISCON.IN VS_MinOMSpd
   optimal_tsr: 8.207                            # DISCON.IN VS_TSRopt
   cut_in_wind_m_s: 3.0                          # IEC design practice (all three reference turbines); override here

@@ -84,9 +84,20 @@ class DeckData:
     def direct_drive(self) -> bool:
         return self.gearbox_ratio == 1.0
 
+    def file(self, key: str) -> Path:
+        """A file named by the main input file (``ServoFile``, ``HydroFile``, ...), resolved
+        against its folder as OpenFAST does."""
+        return _resolve(self.raw["Fst"].get(key, ""), self.fst_file.parent)
+
     def dof(self, key: str) -> bool:
         """An ElastoDyn degree-of-freedom switch (``FlapDOF1``, ``TwFADOF1``, ...)."""
         return dict(self.dofs)[key]
+
+
+def _resolve(value, base: Path) -> Path:
+    """A file name of an OpenFAST input (quotes stripped), relative to ``base`` unless absolute."""
+    p = Path(str(value).strip().strip('"'))
+    return p if p.is_absolute() else base / p
 
 
 def _get(d: dict, key: str, file: Path):
@@ -141,9 +152,7 @@ class _Reader:
     def file(self, key: str, base: Path | None = None) -> Path:
         """A file named by the main input file (``EDFile``, ``AeroFile``, ...), resolved
         against ``base`` (default: the main file's folder) as OpenFAST does."""
-        v = str(self.vt["Fst"].get(key, "")).strip().strip('"')
-        p = Path(v)
-        return p if p.is_absolute() else (base or self.fst.parent) / p
+        return _resolve(self.vt["Fst"].get(key, ""), base or self.fst.parent)
 
     def run(self, what: str, file: Path, fn, *args) -> None:
         if not file.is_file():

@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from wtsim.errors import ConfigError
-from wtsim.model.deck import DeckData, read_deck
+from wtsim.model.deck import DeckData, _resolve, read_deck
 from wtsim.model.discon_in import DisconIn, read_discon_in
 from wtsim.model.sizing.base import Sized, given, render_yaml
 
@@ -149,14 +149,6 @@ def computed_performance_table(deck: DeckData, out_dir: Path | None) -> Path:
     return path
 
 
-def _cp_max(perf_file: Path) -> tuple[float, float]:
-    """(Cp_max, its tip-speed ratio) of a performance table."""
-    from wtsim.io.rotor_performance import read_rotor_performance
-
-    cp, lam, _ = read_rotor_performance(perf_file).max_cp()
-    return cp, lam
-
-
 def derive_process(fst: str | Path, out_dir: Path | None = None) -> tuple[dict, DeckData]:
     """The process file's sections for the deck ``fst``, each value with its note."""
     from wtsim.model.sizing import size_devices
@@ -169,17 +161,17 @@ def derive_process(fst: str | Path, out_dir: Path | None = None) -> tuple[dict, 
     if perf_file is None or not perf_file.is_file():
         perf_note = f"DISCON.IN PerfFileName {perf_file.name if perf_file else None!r} is not there: computed by the BEM"
         perf_file = computed_performance_table(deck, out_dir)
-    cp_max, lam_cp = _cp_max(perf_file)
-    srv_file = Path(str(deck.raw["Fst"].get("ServoFile", "")).strip('"'))
-    lib = Path(str(deck.raw["ServoDyn"].get("DLL_FileName", "")).strip('"'))
-    if not lib.is_absolute():
-        lib = fst.parent / srv_file.parent / lib
+    from wtsim.io.rotor_performance import read_rotor_performance
+
+    perf = read_rotor_performance(perf_file)
+    cp_max, lam_cp, _ = perf.max_cp()
+    lib = _resolve(deck.raw["ServoDyn"].get("DLL_FileName", ""), deck.file("ServoFile").parent)
     library = (Sized(_ref(lib, out_dir), "ServoDyn DLL_FileName") if lib.is_file() else
                Sized(_ROSCO_LIB, f"ServoDyn DLL_FileName {lib.name!r} is not a file: the installed ROSCO"))
     rated_speed = d.number("PC_RefSpd")
-    rated = rated_data(deck, d, perf_file)
-    pc_rate = math.degrees(d.number("PC_MaxRat"))
     tsr = d.number("VS_TSRopt", 0.0) or lam_cp
+    rated = rated_data(deck, d, perf, tsr, perf_file)
+    pc_rate = math.degrees(d.number("PC_MaxRat"))
     sections: dict = {
         "name": Sized(fst.stem, "the deck's file name"),
         "deck": Sized(_ref(deck.fst_file, out_dir), "OpenFAST main input file"),
@@ -243,18 +235,15 @@ def shaft_brake_section(rated) -> dict:
             "deploy_time_s": (given if rated.hss_brake_deploy_s else Sized)(ts, ts_note)}
 
 
-def rated_wind_and_thrust(deck: DeckData, d: DisconIn, perf_file: Path) -> tuple[float, float]:
-    """(rated wind speed, aerodynamic thrust there) from the performance table: the lowest
-    wind at which the rotor, at fine pitch and at most rated speed, gives the rated power
-    before the generator's and gearbox's losses."""
-    from wtsim.io.rotor_performance import read_rotor_performance
-
-    perf = read_rotor_performance(perf_file)
+def rated_wind_and_thrust(deck: DeckData, d: DisconIn, perf, lam_opt: float,
+                          perf_file: Path) -> tuple[float, float]:
+    """(rated wind speed, aerodynamic thrust there) from the performance table ``perf``: the
+    lowest wind at which the rotor, at fine pitch, at the tip-speed ratio ``lam_opt`` and at
+    most rated speed, gives the rated power before the generator's and gearbox's losses."""
     R = deck.tip_radius_m * math.cos(deck.precone_rad)
     area = math.pi * R * R
     rho = deck.air_density_kg_m3
     w_r = d.number("PC_RefSpd") / deck.gearbox_ratio
-    lam_opt = d.number("VS_TSRopt", 0.0) or _cp_max(perf_file)[1]
     j = int(np.argmin(np.abs(perf.pitch_rad - d.number("PC_FinePit"))))
     p_aero = d.number("VS_RtPwr") / (deck.gen_efficiency * deck.gearbox_efficiency)
     for u in np.arange(3.0, 30.0, 0.01):
@@ -266,11 +255,11 @@ def rated_wind_and_thrust(deck: DeckData, d: DisconIn, perf_file: Path) -> tuple
     raise ConfigError(perf_file, "Cp", "the rotor never reaches rated power below 30 m/s at fine pitch")
 
 
-def rated_data(deck: DeckData, d: DisconIn, perf_file: Path):
+def rated_data(deck: DeckData, d: DisconIn, perf, lam_opt: float, perf_file: Path):
     """The rated data the device sizing starts from (:class:`wtsim.model.sizing.RatedData`)."""
     from wtsim.model.sizing import RatedData
 
-    u_r, thrust = rated_wind_and_thrust(deck, d, perf_file)
+    u_r, thrust = rated_wind_and_thrust(deck, d, perf, lam_opt, perf_file)
     ad = deck.raw.get("AeroDyn", {})
     twr = ad.get("TwrDiam")
     top_d = float(np.asarray(twr, float)[-1]) if twr is not None and len(twr) else 0.0307 * 2 * deck.tip_radius_m
@@ -324,7 +313,6 @@ def substructure_section(deck: DeckData) -> dict:
     uniform pile of ``dynamics/structure/substructure``: the deck's outer diameter and the
     length-weighted wall thickness, density and Young's modulus."""
     sd = deck.raw["SubDyn"]
-    f = deck.raw["Fst"]
     z = dict(zip(sd["JointID"], sd["JointZss"]))
     props = {pid: (e, rho, dd, t) for pid, e, rho, dd, t in
              zip(sd["PropSetID1"], sd["YoungE1"], sd["MatDens1"], sd["XsecD"], sd["XsecT"])}
@@ -338,9 +326,7 @@ def substructure_section(deck: DeckData) -> dict:
             rho_w += rho * dz / 2
             d_w += dd * dz / 2
             t_w += t * dz / 2
-    hd_file = Path(str(f.get("HydroFile", "")).strip('"'))
-    hd_file = hd_file if hd_file.is_absolute() else deck.fst_file.parent / hd_file
-    coef = _hydro_coefficients(hd_file)
+    coef = _hydro_coefficients(deck.file("HydroFile"))
     cd, ca = coef if coef else (1.0, 1.0)
     src = "HydroDyn" if coef else "HydroDyn unreadable: OC3 values"
     return {
