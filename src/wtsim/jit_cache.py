@@ -4,9 +4,12 @@ numba caches each ``cache=True`` kernel by its own file only: a kernel whose mod
 unchanged keeps the machine code it was compiled with, including the functions of other
 modules it inlined, after those changed (a changed hydraulic solver stayed out of the
 unchanged brake kernel).  So the package points numba's cache at a directory named by a
-digest of all its source files, and the scheduler keys its generated step modules by the
-same digest: any change to the source compiles afresh, an unchanged one starts from the
-cache.  ``$NUMBA_CACHE_DIR``, if set, is respected as given.
+digest of the source files kernels can come from, and the scheduler keys its generated step
+modules by the same digest: any change there compiles afresh, an unchanged one starts from
+the cache.  The packages that assemble, read, write and report (:data:`KERNEL_FREE`) hold no
+kernel and no kernel imports from them (tests/sim/test_jit_cache.py checks both), so editing
+the command line, a report or the deck reader does not throw away minutes of compiled code.
+``$NUMBA_CACHE_DIR``, if set, is respected as given.
 """
 from __future__ import annotations
 
@@ -16,13 +19,26 @@ from pathlib import Path
 
 from wtsim import derived_cache
 
-__all__ = ["cache_base", "configure_numba_cache", "source_digest"]
+__all__ = ["KERNEL_FREE", "kernel_sources", "cache_base", "configure_numba_cache", "source_digest"]
+
+#: Package-relative files and folders without compiled code, whose changes leave the kernels.
+KERNEL_FREE = ("cli.py", "bench.py", "docs.py", "model", "post", "campaign", "io", "ui")
+
+_PACKAGE = Path(__file__).resolve().parent
+
+
+def kernel_sources() -> tuple[str, ...]:
+    """The package-relative top-level files and folders that kernels can come from: all but
+    :data:`KERNEL_FREE`."""
+    return tuple(sorted(p.name for p in _PACKAGE.iterdir()
+                        if (p.suffix == ".py" or (p.is_dir() and any(p.rglob("*.py"))))
+                        and p.name not in KERNEL_FREE))
 
 
 def source_digest() -> str:
-    """SHA-256 (first 16 hex digits) over the paths and contents of the package's .py files
-    (:func:`wtsim.derived_cache.source_digest` of the whole package)."""
-    return derived_cache.source_digest()
+    """SHA-256 (first 16 hex digits) over the paths and contents of the .py files of
+    :func:`kernel_sources` (:func:`wtsim.derived_cache.source_digest` of them)."""
+    return derived_cache.source_digest(*kernel_sources())
 
 
 def cache_base() -> Path:

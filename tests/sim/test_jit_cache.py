@@ -1,6 +1,7 @@
-"""Compiled code is cached by the package's whole source (wtsim/jit_cache.py): numba keys a
-kernel's cache by its own file only, so a kernel that inlined a changed function of another
-module would keep stale machine code."""
+"""Compiled code is cached by the source of every package kernels can come from
+(wtsim/jit_cache.py): numba keys a kernel's cache by its own file only, so a kernel that
+inlined a changed function of another module would keep stale machine code.  The packages
+left out must hold no kernel, and no kernel package may import from them."""
 from __future__ import annotations
 
 import hashlib
@@ -12,15 +13,38 @@ from wtsim import jit_cache
 from wtsim.sim import scheduler
 
 
-def test_source_digest_covers_every_source_file():
-    root = Path(wtsim.__file__).resolve().parent
+ROOT = Path(wtsim.__file__).resolve().parent
+
+
+def _free(f: Path) -> bool:
+    return f.relative_to(ROOT).parts[0] in jit_cache.KERNEL_FREE
+
+
+def test_source_digest_covers_every_kernel_source_file():
     h = hashlib.sha256()
-    files = sorted(root.rglob("*.py"))
+    files = sorted(f for f in ROOT.rglob("*.py") if not _free(f))
     for f in files:
-        h.update(f.relative_to(root).as_posix().encode())
+        h.update(f.relative_to(ROOT).as_posix().encode())
         h.update(f.read_bytes())
     assert len(files) > 50 and any(f.name == "hydraulics.py" for f in files)
+    assert not any(f.name == "cli.py" or f.name == "deck.py" for f in files)
     assert jit_cache.source_digest() == h.hexdigest()[:16]
+
+
+def test_the_packages_left_out_of_the_digest_hold_no_kernel_and_kernels_do_not_import_them():
+    free = [f for f in ROOT.rglob("*.py") if _free(f)]
+    assert any(f.name == "cli.py" for f in free) and any(f.name == "deck.py" for f in free)
+    assert [f.name for f in free if "njit" in f.read_text() or "@intrinsic" in f.read_text()] == []
+    importing = []
+    for f in ROOT.rglob("*.py"):
+        text = f.read_text()
+        if _free(f) or "njit" not in text:
+            continue
+        for m in (p.removesuffix(".py") for p in jit_cache.KERNEL_FREE):
+            # io is allowed: the wind reads its file there, in Python, before any kernel runs
+            if m != "io" and (f"from wtsim.{m}" in text or f"import wtsim.{m}" in text):
+                importing.append((f.relative_to(ROOT).as_posix(), m))
+    assert importing == []
 
 
 def test_numba_cache_and_generated_steps_are_keyed_by_the_digest(monkeypatch):
