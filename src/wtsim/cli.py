@@ -165,8 +165,8 @@ def run(
                                          "(the options given replace its values)"),
     turbine: Optional[str] = typer.Option(None, help="turbine name, directory with process.yaml, or process "
                                           "file [default: nrel5mw]"),
-    controller: Optional[str] = typer.Option(None, help="builtin | rosco | LIB.so:PARAMFILE | udp://HOST:PORT "
-                                             "[default: rosco]"),
+    controller: Optional[str] = typer.Option(None, help="builtin | rosco | LIB.so:PARAMFILE | CTRL.fmu | "
+                                             "udp://HOST:PORT [default: rosco]"),
     wind: Optional[str] = typer.Option(None, help=_WIND_HELP + " [default: step:8,14@60]"),
     shear: Optional[float] = typer.Option(None, help="power-law shear exponent (reference height = hub height)"),
     yaw_error: Optional[float] = typer.Option(None, help="steady wind direction relative to the rotor axis "

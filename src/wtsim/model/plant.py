@@ -579,6 +579,25 @@ def _external(turbine, run, run_dir, dt, op, th0):
         uc = UdpController(host, port, log_path=run_dir / "controller_events.log")
         return ExternalController("controller", uc, rate=rate, initial_torque_n_m=op.gen_torque_n_m,
                                   initial_pitch_rad=th0), f"UDP bridge udp://{host}:{uc.port}"
+    if spec.endswith(".fmu"):                  # an FMI co-simulation FMU (wtsim.control.fmu)
+        from wtsim.control.fmu import FmuController, default_interval, read_fmu
+        md = read_fmu(spec)
+        try:
+            rate = controller_rate(default_interval(md, controller_dt), dt, "--controller-dt")
+        except ConfigError as e:
+            if controller_dt is not None:
+                raise
+            raise ConfigError(spec, "DefaultExperiment.stepSize", f"{e.problem}; or give --controller-dt") from None
+        sec = turbine.process.controller_fmu
+        bp = None
+        if sec is not None and sec.baseline_parameters:
+            bp = turbine.process.baseline_controller
+            if bp is None:
+                from wtsim.model.from_deck import baseline_params
+                bp = baseline_params(turbine)
+        fc = FmuController(spec, dt * rate, sec, baseline=bp, process_file=turbine.process_file, md=md)
+        return ExternalController("controller", fc, rate=rate, initial_torque_n_m=op.gen_torque_n_m,
+                                  initial_pitch_rad=th0), fc.label
     if spec == "rosco":
         rs = turbine.process.rosco
         lib = turbine.path(rs.library, "rosco.library")

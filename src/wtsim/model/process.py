@@ -20,6 +20,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from wtsim.control.baseline import BaselineParams
+from wtsim.control.fmu import FmuSection
 from wtsim.control.supervisor import GridProtection
 from wtsim.devices.params import DevicesSection, SensorsSection, ThermalSection
 from wtsim.dynamics.electric.dfig_params import ElectricalSpec
@@ -298,6 +299,8 @@ class ProcessFile(Strict):
     thermal: ThermalSection | None = None
     sensors: SensorsSection | None = None
     rosco: RoscoSpec
+    controller_fmu: FmuSection | None = Field(None, description="how a controller FMU (--controller CTRL.fmu) "
+        "maps to the controller I/O (wtsim.control.fmu); default: by name")
     shaft_brake: ShaftBrakeSpec | None = Field(None, description="default: the deck's ServoDyn HSSBrTqF, HSSBrDT")
     # filled in by later issues: devices, thermal, electrical, hydraulics
     kind: Literal["onshore", "monopile"] = "onshore"

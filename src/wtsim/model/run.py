@@ -82,7 +82,7 @@ class OutputSpec(_Strict):
 class Run(_Strict):
     """One simulation run (see the module docstring)."""
     turbine: str = Field("nrel5mw", description="turbine name, directory with process.yaml, or process file")
-    controller: str = Field("rosco", description="builtin | rosco | LIB.so:PARAMFILE | udp://HOST:PORT")
+    controller: str = Field("rosco", description="builtin | rosco | LIB.so:PARAMFILE | CTRL.fmu | udp://HOST:PORT")
     controller_dt_s: float | None = Field(None, gt=0, le=1.0, description="controller interval [s]; "
                                           "default the base step (ROSCO: the process file's)")
     aero: Literal["rotor_effective", "bem"] | None = Field(None, description="aerodynamic model "
@@ -129,8 +129,21 @@ class Run(_Strict):
         if v.startswith("udp://"):
             from wtsim.control.udp import parse_udp_url
             _checked(parse_udp_url, v, allow_remote=True)     # the host is checked when it binds
-        elif v not in ("builtin", "rosco") and ":" not in v:
-            raise ValueError("expected builtin, rosco, LIB.so:PARAMFILE or udp://HOST:PORT")
+        elif v not in ("builtin", "rosco") and ":" not in v and not v.endswith(".fmu"):
+            raise ValueError("expected builtin, rosco, LIB.so:PARAMFILE, CTRL.fmu or udp://HOST:PORT")
+        return v
+
+    @field_validator("modbus")
+    @classmethod
+    def _modbus(cls, v):
+        from wtsim.control.modbus import parse_address
+        if v is not None:
+            try:
+                port = parse_address(v, allow_remote=True)[1]    # the host is checked when it binds
+            except ConfigError:
+                port = 0
+            if not 1 <= port <= 65535:
+                raise ValueError(f"expected HOST:PORT with a port 1..65535; got {v!r}")
         return v
 
     @model_validator(mode="after")
@@ -281,7 +294,9 @@ def _absolute_paths(run: Run, bases: dict[tuple[str, ...], Path]) -> Run:
     if run.turbine.endswith((".yaml", ".yml")) or "/" in run.turbine or (tb / run.turbine).exists():
         upd["turbine"] = _absolute(run.turbine, tb)
     c = run.controller
-    if c not in ("builtin", "rosco") and not c.startswith("udp://") and ":" in c:
+    if c.endswith(".fmu") and not c.startswith("udp://"):            # an FMU (wtsim.control.fmu)
+        upd["controller"] = _absolute(c, bases[("controller",)])
+    elif c not in ("builtin", "rosco") and not c.startswith("udp://") and ":" in c:
         lib, param = c.rsplit(":", 1)
         cb = bases[("controller",)]
         upd["controller"] = f"{_absolute(lib, cb)}:{_absolute(param, cb)}"
