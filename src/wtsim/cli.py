@@ -95,9 +95,10 @@ def _build_run(options: dict, file: Path | None = None, defaults: dict | None = 
     return run_from_options(options, base, file, defaults)
 
 
-def _execute(run_desc, out: Path, started_s: float, file: Path | None = None) -> None:
+def _execute(run_desc, out: Path, started_s: float, file: Path | None = None, checkpoint=None) -> None:
     """Run, plot, report; the exit code says how the run ended.  ``started_s``: the
-    command's start (:func:`_command_start`)."""
+    command's start (:func:`_command_start`); ``checkpoint``: a
+    :class:`wtsim.io.checkpoint.Checkpointing` (``--checkpoint-every``, ``--resume``)."""
     from wtsim.session import simulate
 
     progress = Progress(TextColumn("[bold]t = {task.completed:7.1f} / {task.total:.0f} s"), BarColumn(),
@@ -117,7 +118,7 @@ def _execute(run_desc, out: Path, started_s: float, file: Path | None = None) ->
                             f"load {100 * s['cpu_load']:.1f} %")
                 progress.update(task, completed=t, rtf=text)
 
-            res = simulate(run_desc, out, progress=cb, plot=True, started_s=started_s)
+            res = simulate(run_desc, out, progress=cb, plot=True, started_s=started_s, checkpoint=checkpoint)
     except ConfigError as e:
         if e.file is None and file is not None and str(e.key or "").startswith(("faults", "commands")):
             e = ConfigError(file, e.key, e.problem)      # a scenario's entry refused by the plant
@@ -199,17 +200,34 @@ def run(
     devices: Optional[bool] = typer.Option(None, "--devices/--no-devices", help="peripheral devices and thermal "
                                            "networks in the plant [default: no]"),
     ambient: Optional[float] = typer.Option(None, help="ambient temperature [degC; default 10] (with --devices)"),
+    checkpoint_every: Optional[float] = typer.Option(None, help="write a checkpoint every this many simulated "
+                                                     "seconds to OUT/checkpoint (builtin or rosco controller)"),
+    resume: Optional[Path] = typer.Option(None, help="continue the run killed in this output folder from its "
+                                          "last checkpoint, appending to its outputs"),
 ) -> None:
     """Run one closed-loop simulation and write wtsim.out, summary.json, run.yaml and plot.png."""
     started_s = _command_start()
-    options = {k: v for k, v in locals().items() if k not in ("scenario", "from_", "out", "started_s")}
+    options = {k: v for k, v in locals().items()
+               if k not in ("scenario", "from_", "out", "started_s", "checkpoint_every", "resume")}
     if scenario is not None and from_ is not None:
         _fail("--from: give a scenario file or --from, not both", 2)
+    from wtsim.io.checkpoint import Checkpointing, resume_run
+    if resume is not None:
+        if scenario is not None or from_ is not None:
+            _fail(f"--resume: run: expected the run of the checkpoint alone; got also "
+                  f"{scenario if scenario is not None else from_}", 2)
+        try:
+            run_desc, ck = resume_run(resume, options, checkpoint_every)
+        except ConfigError as e:
+            _fail(str(e), 2)
+        _execute(run_desc, resume, started_s, checkpoint=ck)
+        return
     try:
         run_desc = _build_run(options, scenario if scenario is not None else from_)
+        ck = None if checkpoint_every is None else Checkpointing.new(out, checkpoint_every, run_desc)
     except ConfigError as e:
         _fail(str(e), 2)
-    _execute(run_desc, out, started_s, scenario if scenario is not None else from_)
+    _execute(run_desc, out, started_s, scenario if scenario is not None else from_, checkpoint=ck)
 
 
 #: ``wtsim serve``: the simulated turbine for controllers in other processes, in real time

@@ -58,13 +58,21 @@ class RunResult:
 
 
 def simulate(run: Run, out_dir: str | Path = "runs/latest", turbine: Turbine | None = None,
-             progress=None, *, plot: bool = False, started_s: float | None = None) -> RunResult:
+             progress=None, *, plot: bool = False, started_s: float | None = None,
+             operator=None, checkpoint=None) -> RunResult:
     """Run ``run`` into ``out_dir``; see the module docstring.  ``turbine``: the loaded
     turbine of ``run.turbine`` when the caller has it (e.g. with a process section
     replaced), else it is loaded here.  ``run.seed`` seeds every random source.
     ``plot``: also write ``plot.png`` if ``run.output.plot`` asks for it (the CLI's
     runs; matplotlib is imported only then).  ``started_s``: ``time.perf_counter()`` at
-    the start of the command, from which the end-to-end time counts (default: now)."""
+    the start of the command, from which the end-to-end time counts (default: now).
+    ``operator``: a live operator (:class:`wtsim.ui.operator.LiveOperator`): it may replace
+    blocks of the plant before the diagram is built (``prepare``), steps the run itself
+    (``drive``, applying its commands at step boundaries), and gives the run as operated
+    (its commands and faults added) for ``summary.json`` and ``run.yaml``.
+    ``checkpoint``: a :class:`wtsim.io.checkpoint.Checkpointing` (``--checkpoint-every``,
+    ``--resume``): it writes checkpoints as the run goes, or continues the run from one,
+    appending to its outputs."""
     t_start = time.time()
     t_entry = time.perf_counter()
     started_s = t_entry if started_s is None else float(started_s)
@@ -77,6 +85,8 @@ def simulate(run: Run, out_dir: str | Path = "runs/latest", turbine: Turbine | N
     plant = build_plant(turbine, run, run_dir=out_dir)
     diagram = Diagram(plant.blocks, plant.dt)
     channels = select(CHANNELS, diagram.signals)
+    if checkpoint is not None:            # refuses a checkpoint of another plant (exit 2)
+        checkpoint.check(diagram, plant, run)
     dt_out = run.output.dt_out_s
     every = 1 if dt_out is None else max(1, int(round(dt_out / plant.dt)))
     out_file = out_dir / "wtsim.out"
@@ -84,12 +94,16 @@ def simulate(run: Run, out_dir: str | Path = "runs/latest", turbine: Turbine | N
                            ["s"] + [c.unit for c in channels],
                            description=f"wtsim {__version__}: {turbine.process.name}, "
                                        f"{plant.controller_label}, wind {run.wind.spec}",
-                           generated=f"for run {run.digest()}")
+                           generated=f"for run {run.digest()}",
+                           append_at=None if checkpoint is None else checkpoint.out_position)
     # small blocks in real time: each write stays far below one step's budget
     # the rows for the summary and the result live in a mapped scratch file, not in RAM
-    rows = DiskRows(out_dir, len(channels) + 1, int(round(tmax / plant.dt)) // every + 2)
+    rows = (DiskRows if checkpoint is None else checkpoint.rows)(
+        out_dir, len(channels) + 1, int(round(tmax / plant.dt)) // every + 2)
     rec = Recorder(diagram, channels, every=every, capacity=25 if realtime else 8192, sink=writer, keep=rows)
     sim = Simulation(diagram, rec)
+    if checkpoint is not None:            # the state of the checkpoint; the checkpoints to write
+        checkpoint.attach(sim, plant, writer)
     t_costs = time.perf_counter()
     costs = block_costs_us(diagram)
     compile_s = diagram.compile_time_s + (time.perf_counter() - t_costs)
@@ -134,6 +148,8 @@ def simulate(run: Run, out_dir: str | Path = "runs/latest", turbine: Turbine | N
         diagram.close()
     wall = t_stepped - t_wall0
     data = rec.data()
+    if checkpoint is not None:
+        checkpoint.close(status)
     names, units = rec.names, rec.units
     sim_t = sim.t
     ctrl_s = float(getattr(plant.controller, "call_time_s", 0.0))
@@ -177,6 +193,10 @@ def simulate(run: Run, out_dir: str | Path = "runs/latest", turbine: Turbine | N
     events = getattr(getattr(plant.controller, "controller", None), "events", None)
     if events is not None:
         summary_extra["controller_events"] = events.summary()
+    if operator is not None:
+        summary_extra["operator"] = operator.summary(status)
+    if checkpoint is not None:
+        summary_extra["checkpoint"] = checkpoint.summary()
     if rt_stats is not None:
         summary_extra["realtime"] = rt_stats.summary()
         period = rt_stats.period_s         # wall-clock time of one base step as paced

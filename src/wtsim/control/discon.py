@@ -42,7 +42,7 @@ import numpy as np
 
 from wtsim.control import swap
 from wtsim.control.discon_ffi import (A_CLOCK, A_CV, A_FAIL, A_FN, A_HV, A_INFILE, A_IV, A_LAST_MEAS, A_MSG,
-                                      A_N_CV, A_N_IV, A_OUTNAME, A_ROOT, A_ROOT_LEN, A_STATS, A_SWAP,
+                                      A_N_CV, A_N_IV, A_NEXT_STATUS, A_OUTNAME, A_ROOT, A_ROOT_LEN, A_STATS, A_SWAP,
                                       A_TIMESPEC, CALL_CLOSED, CALL_OK, CALL_REJECTED, N_ARGS, _compile_calls,
                                       _swap_retrieve, discon_call, discon_sample)
 from wtsim.control.discon_library import DisconLibrary
@@ -427,6 +427,36 @@ class DisconController:
         n = nint(self.swap.item(self._i_n_log))
         start = nint(self.swap.item(self._i_log_start)) - 1
         return self.swap[start:start + n].astype(np.float64)
+
+    # ---------------------------------------------------------------- checkpoint
+    def request_status(self, status: int) -> None:
+        """Make the next time-step call (:func:`discon_sample`, from the compiled step or
+        :meth:`step`) with ``status`` in place of 1: the Bladed interface's -8 (the controller
+        saves its state) or -9 (it restores it), each also a time step in ROSCO."""
+        if int(status) not in (-8, -9):
+            raise ValueError(f"status must be -8 or -9, got {status!r}")
+        self._args[A_NEXT_STATUS] = int(status)
+
+    def host_state(self) -> dict:
+        """What the host side holds between calls, for a checkpoint: the swap array (the
+        records the controller wrote are read again by it), the host vector, the last
+        measurements, the call statistics, the messages and the logging channel names."""
+        return {"swap": self.swap.copy(), "hv": self._hv.copy(), "last_meas": self._last_meas.copy(),
+                "stats": self._stats.copy(), "messages": list(self.messages),
+                "log_channels": [list(c) for c in self.log_channels], "started": self._started}
+
+    def restore_host_state(self, state: Mapping) -> None:
+        """The host side as :meth:`host_state` gave it (a restarted run: the library itself
+        restores its own state in the -9 call, :meth:`request_status`)."""
+        if self._closed or self._finished:
+            raise ControllerError(f"{self._name()}: restore on a finished controller")
+        self.swap[:] = np.asarray(state["swap"], dtype=np.float32)
+        self._hv[:] = np.asarray(state["hv"], dtype=np.float64)
+        self._last_meas[:] = np.asarray(state["last_meas"], dtype=np.float64)
+        self._stats[:] = np.asarray(state["stats"], dtype=np.int64)
+        self.messages = [str(m) for m in state["messages"]]
+        self.log_channels = [(str(a), str(b)) for a, b in state["log_channels"]]
+        self._started = bool(state["started"])
 
     def __enter__(self) -> DisconController:
         return self

@@ -35,7 +35,10 @@ from wtsim.numerics.ffi import call_void_p5, f32_ptr, f64_ptr, i32_ptr, i64_ptr,
 # buffer, see A_* below; stats: [calls, ns inside the foreign function]
 A_FN, A_SWAP, A_FAIL, A_INFILE, A_OUTNAME, A_MSG, A_ROOT, A_ROOT_LEN = range(8)
 A_IV, A_N_IV, A_CV, A_N_CV, A_HV, A_STATS, A_LAST_MEAS, A_CLOCK, A_TIMESPEC = range(8, 17)
-N_ARGS = 17
+# the status of the next time-step call when not 0, then reset to 0: -8 (save the controller's
+# state) or -9 (restore it) in place of 1, the checkpoint and the restart (wtsim.io.checkpoint)
+A_NEXT_STATUS = 17
+N_ARGS = 18
 
 CALL_OK = 0
 CALL_WARNED = 1        # aviFAIL > 0: a message, the run goes on
@@ -125,14 +128,19 @@ def discon_call(a, status, t, meas):
 
 @njit(cache=True)
 def discon_sample(a, t, meas, out):
-    """A time-step call (status 1) with the commands read back into ``out``; returns
+    """A time-step call (status 1, or the one asked for in ``a[A_NEXT_STATUS]``: -8 save,
+    -9 restore) with the commands read back into ``out``; returns
     CALL_OK, CALL_WARNED, CALL_FAILED, CALL_REJECTED or CALL_CLOSED (``out`` is
     untouched unless OK or WARNED).  The one path of every time-step call: the plant's
     compiled step (:class:`wtsim.control.external.DisconBlock`) and
     :meth:`DisconController.step`."""
     if a[A_FN] == 0:
         return CALL_CLOSED
-    fail = discon_call(a, 1.0, t, meas)
+    status = 1.0
+    if a[A_NEXT_STATUS] != 0:
+        status = float(a[A_NEXT_STATUS])
+        a[A_NEXT_STATUS] = 0
+    fail = discon_call(a, status, t, meas)
     if fail < 0:
         return CALL_FAILED
     s = carray(f32_ptr(a[A_SWAP]), _SWAP_SIZE)

@@ -88,12 +88,17 @@ class OutFileWriter:
         What header line 2 says the predictions were generated for, in place of
         OpenFAST's date and time (``on DD-Mon-YYYY at HH:MM:SS``): a simulation run
         writes its run digest there, so that a repeated run gives the same file.
+    append_at:
+        ``(position, rows)``: continue an existing file (a run resumed from a checkpoint,
+        :mod:`wtsim.io.checkpoint`): its header must be the one this writer would write;
+        it is cut back to byte ``position`` (:attr:`position` when the checkpoint was
+        taken), after ``rows`` data rows, and appended to.
     """
 
     def __init__(self, path: str | os.PathLike[str], names: Sequence[str],
                  units: Sequence[str], description: str = "", *,
                  fmt: str = DEFAULT_FMT, time_fmt: str = DEFAULT_TIME_FMT,
-                 generated: str | None = None) -> None:
+                 generated: str | None = None, append_at: tuple[int, int] | None = None) -> None:
         names = list(names)
         units = list(units)
         if not names:
@@ -123,6 +128,9 @@ class OutFileWriter:
         self._line_fmt = "\t".join(col_fmts) + "\n"
         self._rows_written = 0
 
+        if append_at is not None:
+            self._continue(*append_at)
+            return
         try:
             self._fh = open(self.path, "w", encoding="utf-8", newline="\n")
         except OSError as exc:
@@ -134,6 +142,25 @@ class OutFileWriter:
         except BaseException:
             self._fh.close()
             raise
+
+    def _continue(self, position: int, rows: int) -> None:
+        header = self._header().encode("utf-8")
+        try:
+            with open(self.path, "rb") as fh:
+                head = fh.read(len(header))
+                size = fh.seek(0, os.SEEK_END)
+        except OSError as exc:
+            raise ConfigError(str(self.path), None,
+                              f"expected the output file of the run to continue; got {exc.strerror or exc}") from None
+        if head != header:
+            raise ConfigError(str(self.path), "header", "expected the header of the run to continue (its "
+                              "channels and run digest); got another one")
+        if not len(header) <= int(position) <= size:
+            raise ConfigError(str(self.path), "size", f"expected at least {int(position)} bytes (the rows up "
+                              f"to the checkpoint); got {size}")
+        os.truncate(self.path, int(position))
+        self._fh = open(self.path, "a", encoding="utf-8", newline="\n")
+        self._rows_written = int(rows)
 
     # ------------------------------------------------------------------ header
     def _header(self) -> str:
@@ -163,6 +190,12 @@ class OutFileWriter:
     @property
     def n_channels(self) -> int:
         return len(self.names)
+
+    @property
+    def position(self) -> int:
+        """Bytes written so far (header and rows), all handed to the operating system."""
+        self._fh.flush()
+        return self._fh.tell()
 
     @property
     def rows_written(self) -> int:

@@ -139,6 +139,10 @@ class Simulation:
         self.k = 0
         self.max_chunk = max_chunk
         self.timing = Timing()
+        #: ``hook(sim)`` runs before base step ``hook_k`` and returns the next such step (a
+        #: checkpoint, :mod:`wtsim.io.checkpoint`); the compiled stretches stop there
+        self.hook = None
+        self.hook_k = 1 << 62
         self._py = [(b, diagram.store.offsets[b.name], diagram.in_index[b.name])
                     for b in diagram.py_blocks]
         self._rates = [b.rate for b in diagram.py_blocks]
@@ -183,6 +187,8 @@ class Simulation:
         try:
             while self.k < k_end:
                 k = self.k
+                if k >= self.hook_k:
+                    self.hook_k = max(k + 1, int(self.hook(self)))
                 if self.rec is not None and self.rec.free == 0:
                     self.rec.flush()
                 if self._next_py_due(k) == k:
@@ -190,7 +196,7 @@ class Simulation:
                         self._serve(k)
                     self.k = k + 1
                     continue
-                n = min(self._next_py_due(k), k_end, k + self.max_chunk) - k
+                n = min(self._next_py_due(k), k_end, k + self.max_chunk, self.hook_k) - k
                 if self.rec is not None:
                     # shrink n until its records fit in the buffer
                     while n > 1 and self._rows_in(k, n) > self.rec.free:
