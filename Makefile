@@ -16,6 +16,8 @@ $(STAMP): pyproject.toml requirements.lock
 	$(PY) -m pip install --quiet -r requirements.lock
 	$(PY) -m pip install --quiet --no-deps rosco==2.10.6
 	$(PY) -m pip install --quiet --no-deps -e .
+	@echo "compiling the NREL 5-MW's plants once (wtsim warmup; minutes on a fresh machine)"
+	$(VENV)/bin/wtsim warmup
 	touch $(STAMP)
 
 run: $(STAMP)

@@ -3,21 +3,12 @@ only; the product never reads it)."""
 from __future__ import annotations
 
 import csv
-import os
 from pathlib import Path
 
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 REFERENCE = REPO.parent / "shared" / "reference"
-
-
-@pytest.fixture(scope="session", autouse=True)
-def _jit_cache(tmp_path_factory):
-    # keep generated step modules of the test session apart from the user's cache
-    if "WTSIM_CACHE_DIR" not in os.environ:
-        os.environ["WTSIM_CACHE_DIR"] = str(tmp_path_factory.getbasetemp().parent / "wtsim-jit")
-    yield
 
 
 def reference_file(name: str) -> Path:

@@ -301,6 +301,51 @@ def wind(
 
 
 @app.command()
+def warmup(
+    turbine: str = typer.Option("nrel5mw", help="turbine name, directory with process.yaml, process file or "
+                                                ".fst deck"),
+    only: Optional[str] = typer.Option(None, help="comma-separated configurations (default: all; see --list)"),
+    workers: Optional[int] = typer.Option(None, help="processes compiling side by side [default: the cores]"),
+    list_: bool = typer.Option(False, "--list", help="list the configurations and exit"),
+) -> None:
+    """Compile a turbine's plants and derive its data ahead of the first run.
+
+    Fills the kernel, step-function and derived-data caches for the default run and the
+    complete plant, so the first ``wtsim run`` of them starts in seconds; ``make`` runs it
+    once after installing."""
+    from wtsim.model.warmup import CONFIGURATIONS, warm
+    if list_:
+        for name, opts in CONFIGURATIONS.items():
+            print(f"{name:18s} " + " ".join(f"--{k.replace('_', '-')}" + ("" if v is True else f" {v}")
+                                            for k, v in opts.items()))
+        return
+    names = None
+    if only:
+        names = [n.strip() for n in only.split(",") if n.strip()]
+        unknown = [n for n in names if n not in CONFIGURATIONS]
+        if unknown or not names:
+            _fail(f"--only: expected configurations among {', '.join(CONFIGURATIONS)}; got {only}", 2)
+    if workers is not None and not 1 <= workers <= 64:
+        _fail(f"--workers: expected a whole number from 1 to 64; got {workers}", 2)
+    try:
+        from wtsim.model.turbine import load_turbine
+        load_turbine(turbine)                          # a bad turbine is one line, before any worker
+    except ConfigError as e:
+        _fail(str(e), 2)
+    t0 = time.perf_counter()
+
+    def report(r) -> None:
+        print(f"{r.name:18s} {r.wall_s:7.1f} s" + (f"  failed: {r.error}" if r.error else ""), flush=True)
+
+    results = warm(turbine, names, workers, progress=report)
+    failed = [r.name for r in results if r.error]
+    print(f"warm-up of {turbine}: {len(results) - len(failed)} of {len(results)} configurations in "
+          f"{time.perf_counter() - t0:.1f} s wall")
+    if failed:
+        raise typer.Exit(1)
+
+
+@app.command()
 def init(
     deck: Path = typer.Argument(..., help="the turbine's OpenFAST main input file (.fst)"),
     out: Path = typer.Option(..., help="folder of the new turbine (process.yaml is written there)"),
