@@ -44,10 +44,13 @@ CONFIGS = (
      {"turbine": "iea15mw_monopile", "aero": "bem", "structure": "linear", "devices": True, "sea": "6,10"}),
 )
 
+#: the quick IEC DLC campaign on 2 LocalCluster workers (:mod:`wtsim.campaign.bench`)
+CAMPAIGN = "campaign_quick_dlc"
+
 
 def run_benchmarks(tmax: float = 600.0, turbine: str = "nrel5mw", only: list[str] | None = None) -> dict:
     """The figures of :data:`CONFIGS` (``only``: those named) and of the components."""
-    names = [c[0] for c in CONFIGS]
+    names = [c[0] for c in CONFIGS] + [CAMPAIGN]
     unknown = sorted(set(only or ()) - set(names))
     if unknown:
         from wtsim.errors import ConfigError
@@ -91,6 +94,9 @@ def run_benchmarks(tmax: float = 600.0, turbine: str = "nrel5mw", only: list[str
                 "controller_s": round(ctrl_s, 4),
                 "controller_us_per_call": round(1e6 * ctrl_s / n_calls, 1) if ctrl_s else 0.0,
             }
+    if not only or CAMPAIGN in only:
+        from wtsim.campaign.bench import bench_quick_dlc
+        out["campaigns"] = {CAMPAIGN: bench_quick_dlc(workers=2)}
     from wtsim.external.blade_wind import bench_sampling, bench_synthesis
     from wtsim.dynamics.aero.bem_block import bench_aero_update
     from wtsim.dynamics.electric.dfig_bench import bench_electrical

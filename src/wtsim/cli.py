@@ -488,7 +488,14 @@ def campaign(
           f"failed {len(res['failed'])}")
     for name, why in res["failed"].items():
         print(f"FAILED {name}: {why}")
-    print(f"summary: {csv_path}  report: {rep}")
+    for name, whys in res.get("retried", {}).items():
+        print(f"retried {name}: {'; '.join(whys)}")
+    if res.get("real_time_factor"):
+        print(f"{res['sim_time_s']:.0f} s simulated in {res['wall_time_s']:.1f} s wall on {res['workers']} "
+              f"worker(s): aggregate real-time factor {res['real_time_factor']:.1f}x (stepping alone "
+              f"{res['stepping_real_time_factor']:.1f}x per case; {res.get('efficiency', 0.0):.0%} of "
+              f"workers x stepping)")
+    print(f"summary: {csv_path}  report: {rep}  timing: {folder / 'campaign_summary.json'}")
     if res["failed"]:
         raise typer.Exit(1)
 

@@ -3,7 +3,10 @@ against direct runs, resumability, failure reporting, and an external scheduler.
 from __future__ import annotations
 
 import json
+import os
 import shutil
+import signal
+import threading
 import socket
 import subprocess
 import sys
@@ -90,6 +93,12 @@ def test_failed_case_is_reported_not_dropped(tmp_path):
     res = run_campaign(d, n_workers=1)
     assert res["completed"] == ["ok"] and "broken" in res["failed"]
     assert "nonexistent" in res["failed"]["broken"]
+    # tried twice: the retry's reason is the first failure, and both attempts are logged
+    assert len(res["retried"]["broken"]) == 1 and "nonexistent" in res["retried"]["broken"][0]
+    starts = [json.loads(x) for x in (d / "results" / "broken" / "attempts.jsonl").read_text().splitlines()]
+    assert [a["attempt"] for a in starts if a["event"] == "start"] == [1, 2]
+    summ = json.loads((d / "campaign_summary.json").read_text())
+    assert summ["failed"] == res["failed"] and summ["cases"]["broken"]["attempts"] == 2
 
 
 def _free_port():
@@ -143,3 +152,69 @@ def test_dlc_quick_set_is_valid(tmp_path):
         assert sc.duration_s == 60
         # every wind spec builds its block
         make_wind_block(tb, sc.wind.spec, sc.duration_s, rotor_speed=nominal_rotor_speed(tb))
+
+
+@pytest.mark.slow
+def test_worker_killed_during_a_case_is_rerun_and_reported(tmp_path):
+    cases = {f"c{i}": {"turbine": "nrel5mw", "controller": "builtin", "duration_s": 10,
+                       "wind": {"spec": f"{9 + i}"}} for i in range(4)}
+    d = _campaign(tmp_path, cases)
+    killed = []
+
+    def killer():
+        # kill the worker process of case c0 as soon as it has started the case
+        log = d / "results" / "c0" / "attempts.jsonl"
+        t_end = time.monotonic() + 300
+        while time.monotonic() < t_end and not killed:
+            if log.is_file():
+                for line in log.read_text().splitlines():
+                    a = json.loads(line)
+                    if a["event"] == "start":
+                        os.kill(a["pid"], signal.SIGKILL)
+                        killed.append(a["pid"])
+                        return
+            time.sleep(0.02)
+
+    th = threading.Thread(target=killer, daemon=True)
+    th.start()
+    res = run_campaign(d, n_workers=2)
+    th.join(5)
+    assert killed
+    assert sorted(res["completed"]) == sorted(cases) and not res["failed"]
+    assert list(res["retried"]) == ["c0"] and "died" in res["retried"]["c0"][0]
+    log = [json.loads(x) for x in (d / "results" / "c0" / "attempts.jsonl").read_text().splitlines()]
+    starts = [a for a in log if a["event"] == "start"]
+    assert len(starts) == 2 and starts[0]["pid"] == killed[0] and starts[1]["pid"] != killed[0]
+    assert res["cases"]["c0"]["attempts"] == 2 and res["cases"]["c1"]["attempts"] == 1
+    # the rerun's outputs are complete: 10 s at the process file's step
+    out = (d / "results" / "c0" / "wtsim.out").read_text().splitlines()
+    assert float(out[-1].split()[0]) == pytest.approx(10.0, abs=0.05)
+    # the campaign summary: totals, the aggregate factor and per-case times
+    summ = json.loads((d / "campaign_summary.json").read_text())
+    assert summ["sim_time_s"] == pytest.approx(40.0, abs=0.1)
+    assert summ["real_time_factor"] == pytest.approx(summ["sim_time_s"] / summ["wall_time_s"])
+    assert summ["workers"] == 2 and summ["retried"] == res["retried"]
+    for name, rec in summ["cases"].items():
+        assert 0 < rec["stepping_time_s"] < rec["wall_time_s"] < summ["wall_time_s"], name
+
+
+def test_config_key_groups_cases_and_dispatcher_keeps_workers_on_one(tmp_path):
+    from wtsim.campaign.runner import _Dispatcher, config_key
+    write_campaign("iec-basic", tmp_path, quick=True)
+    man = json.loads((tmp_path / "manifest.json").read_text())
+    keys = {c["name"]: config_key(load_run(tmp_path / c["scenario"])) for c in man["cases"]}
+    # the six DLC 1.1 cases differ only in wind speed and seed: one configuration
+    assert len({keys[n] for n in keys if n.startswith("dlc11")}) == 1
+    # a fault, another wind kind or a parked start is another configuration
+    assert len({keys["dlc11_v08.0_s1"], keys["dlc21_v11.4"], keys["dlc14_v11.4"], keys["dlc64_v20.0"]}) == 4
+    todo = [{"name": n, "config": k} for n, k in keys.items()]
+    disp = _Dispatcher(todo)
+    first = disp.pick("w1", {}, set())
+    seq = [first] + [disp.pick("w1", {}, {"other"}) for _ in range(5)]
+    assert {c["config"] for c in seq} == {first["config"]}      # w1 stays on its configuration
+    other = disp.pick("w2", {}, {first["config"]})
+    assert other["config"] != first["config"]                    # w2 takes another one
+    # a retried case is not given back to the worker it failed on while another could take it
+    disp2 = _Dispatcher([{"name": "x", "config": "a"}])
+    assert disp2.pick("w1", {"x": "w1"}, set()) is None and disp2.pick("w2", {"x": "w1"}, set())["name"] == "x"
+    assert len(disp) == len(todo) - 7
