@@ -1,5 +1,5 @@
-"""Command-line interface: ``wtsim run``, ``serve``, ``init``, ``wind``, ``cp-table``, ``modes``,
-``linearize``, ``dlc``, ``campaign`` and ``bench``.
+"""Command-line interface: ``wtsim run``, ``serve``, ``view``, ``init``, ``wind``, ``cp-table``, ``modes``,
+``linearize``, ``dlc``, ``campaign``, ``test`` and ``bench``.
 
 ``run`` and ``serve`` build one validated run description (:mod:`wtsim.model.run`) from
 their options, on top of a scenario file or an earlier run (``--from``).  Bad input
@@ -95,11 +95,26 @@ def _build_run(options: dict, file: Path | None = None, defaults: dict | None = 
     return run_from_options(options, base, file, defaults)
 
 
-def _execute(run_desc, out: Path, started_s: float, file: Path | None = None, checkpoint=None) -> None:
+def _execute(run_desc, out: Path, started_s: float, file: Path | None = None, checkpoint=None,
+             ui: str | None = None) -> None:
     """Run, plot, report; the exit code says how the run ended.  ``started_s``: the
     command's start (:func:`_command_start`); ``checkpoint``: a
-    :class:`wtsim.io.checkpoint.Checkpointing` (``--checkpoint-every``, ``--resume``)."""
+    :class:`wtsim.io.checkpoint.Checkpointing` (``--checkpoint-every``, ``--resume``); ``ui``:
+    HOST:PORT of the live operator view (:mod:`wtsim.ui`)."""
     from wtsim.session import simulate
+
+    operator = server = None
+    if ui is not None:
+        from wtsim.ui.operator import LiveOperator
+        from wtsim.ui.server import UiServer, parse_ui_address
+        try:
+            host, port = parse_ui_address(ui, run_desc.allow_remote)
+            operator = LiveOperator(speed=run_desc.realtime.speed)
+            server = UiServer(operator, host, port, allow_remote=run_desc.allow_remote)
+        except ConfigError as e:
+            _fail(str(e), 2)
+        print(f"operator view: {server.url}" + (f"  (commands need the token {server.token})"
+                                                 if server.token else ""), flush=True)
 
     progress = Progress(TextColumn("[bold]t = {task.completed:7.1f} / {task.total:.0f} s"), BarColumn(),
                         TextColumn("{task.fields[rtf]}"), TimeElapsedColumn(), console=err,
@@ -118,7 +133,8 @@ def _execute(run_desc, out: Path, started_s: float, file: Path | None = None, ch
                             f"load {100 * s['cpu_load']:.1f} %")
                 progress.update(task, completed=t, rtf=text)
 
-            res = simulate(run_desc, out, progress=cb, plot=True, started_s=started_s, checkpoint=checkpoint)
+            res = simulate(run_desc, out, progress=cb, plot=True, started_s=started_s, checkpoint=checkpoint,
+                           operator=operator)
     except ConfigError as e:
         if e.file is None and file is not None and str(e.key or "").startswith(("faults", "commands")):
             e = ConfigError(file, e.key, e.problem)      # a scenario's entry refused by the plant
@@ -127,6 +143,9 @@ def _execute(run_desc, out: Path, started_s: float, file: Path | None = None, ch
         _fail(str(e), 2)
     except ControllerError as e:
         _fail(str(e), 1)
+    finally:
+        if server is not None:
+            server.close()
     plot = run_desc.output.plot and res.data.shape[0] > 1
     s = res.summary
     split = ", ".join(f"{k[:-2].replace('_', ' ')} {v:.2f} s" for k, v in s["time_split"].items())
@@ -204,11 +223,14 @@ def run(
                                                      "seconds to OUT/checkpoint (builtin or rosco controller)"),
     resume: Optional[Path] = typer.Option(None, help="continue the run killed in this output folder from its "
                                           "last checkpoint, appending to its outputs"),
+    ui: Optional[str] = typer.Option(None, "--ui", help="serve the live operator view at HOST:PORT (bare --ui: "
+                                     "127.0.0.1:8050); a batch run is paced at --speed (default 1x), "
+                                     "changeable on the page"),
 ) -> None:
     """Run one closed-loop simulation and write wtsim.out, summary.json, run.yaml and plot.png."""
     started_s = _command_start()
     options = {k: v for k, v in locals().items()
-               if k not in ("scenario", "from_", "out", "started_s", "checkpoint_every", "resume")}
+               if k not in ("scenario", "from_", "out", "started_s", "checkpoint_every", "resume", "ui")}
     if scenario is not None and from_ is not None:
         _fail("--from: give a scenario file or --from, not both", 2)
     from wtsim.io.checkpoint import Checkpointing, resume_run
@@ -227,7 +249,7 @@ def run(
         ck = None if checkpoint_every is None else Checkpointing.new(out, checkpoint_every, run_desc)
     except ConfigError as e:
         _fail(str(e), 2)
-    _execute(run_desc, out, started_s, scenario if scenario is not None else from_, checkpoint=ck)
+    _execute(run_desc, out, started_s, scenario if scenario is not None else from_, checkpoint=ck, ui=ui)
 
 
 #: ``wtsim serve``: the simulated turbine for controllers in other processes, in real time
@@ -256,12 +278,14 @@ def serve(
                                            "networks in the plant (their registers on the Modbus server)"),
     plot: Optional[bool] = typer.Option(None, "--plot/--no-plot", help="write plot.png of the main channels "
                                         "[default: plot]"),
+    ui: Optional[str] = typer.Option(None, "--ui", help="serve the live operator view at HOST:PORT (bare --ui: "
+                                     "127.0.0.1:8050)"),
 ) -> None:
     """Serve the simulated turbine to controllers in other processes or on a PLC:
     the UDP lockstep bridge for the feedback controller and a Modbus TCP server for
     supervisory logic, in real time by default."""
     started_s = _command_start()
-    options = {k: v for k, v in locals().items() if k not in ("out", "started_s")}
+    options = {k: v for k, v in locals().items() if k not in ("out", "started_s", "ui")}
     defaults = dict(SERVE_DEFAULTS)
     if modbus == "":                 # no Modbus server
         defaults["modbus"], options["modbus"] = None, None
@@ -269,7 +293,33 @@ def serve(
         run_desc = _build_run(options, defaults=defaults)
     except ConfigError as e:
         _fail(str(e), 2)
-    _execute(run_desc, out, started_s)
+    _execute(run_desc, out, started_s, ui=ui)
+
+
+@app.command()
+def view(
+    folder: Path = typer.Argument(..., help="a run's output folder (with wtsim.out)"),
+    ui: Optional[str] = typer.Option(None, "--ui", help="serve the page at HOST:PORT [default: 127.0.0.1:8050]"),
+    allow_remote: bool = typer.Option(False, "--allow-remote", help="allow binding to a non-loopback address"),
+) -> None:
+    """Serve the operator view of a finished run (its wtsim.out and events) with a time slider,
+    until Ctrl-C."""
+    from wtsim.ui.server import UiServer, parse_ui_address
+    from wtsim.ui.view import RunView
+    try:
+        host, port = parse_ui_address(ui, allow_remote)
+        source = RunView(folder)
+        server = UiServer(source, host, port, allow_remote=allow_remote)
+    except ConfigError as e:
+        _fail(str(e), 2)
+    print(f"run viewer of {folder}: {server.url}  (Ctrl-C to stop)", flush=True)
+    try:
+        while True:
+            time.sleep(0.5)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        server.close()
 
 
 @app.command()
@@ -522,11 +572,20 @@ def bench(
         Path(out).write_text(text + "\n")
 
 
+def _bare_ui(argv: list[str]) -> None:
+    """``--ui`` without HOST:PORT means the default address (typer options need a value)."""
+    import re
+    for i in range(len(argv) - 1, 0, -1):
+        if argv[i] == "--ui" and (i + 1 >= len(argv) or not re.fullmatch(r"[\w.\-\[\]:]*\d", argv[i + 1])):
+            argv.insert(i + 1, "127.0.0.1:8050")
+
+
 def main() -> None:
     """The ``wtsim`` command: bad input is one line and exit 2 (in the commands); an error of
     wtsim's own is one line naming the log that holds its traceback, exit 3."""
     global _main_started_s
     _main_started_s = wtsim.IMPORTED_AT_S
+    _bare_ui(sys.argv)
     try:
         app()
     except KeyboardInterrupt:

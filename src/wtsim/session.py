@@ -83,6 +83,8 @@ def simulate(run: Run, out_dir: str | Path = "runs/latest", turbine: Turbine | N
     tmax, realtime = run.duration_s, run.realtime.enabled
     np.random.seed(run.seed)  # reserved for stochastic blocks; they take their own Generator
     plant = build_plant(turbine, run, run_dir=out_dir)
+    if operator is not None:
+        operator.prepare(plant, run, out_dir)
     diagram = Diagram(plant.blocks, plant.dt)
     channels = select(CHANNELS, diagram.signals)
     if checkpoint is not None:            # refuses a checkpoint of another plant (exit 2)
@@ -118,7 +120,9 @@ def simulate(run: Run, out_dir: str | Path = "runs/latest", turbine: Turbine | N
     try:
         with redirect:
             try:
-                if realtime:
+                if operator is not None:
+                    operator.drive(sim, progress=progress)
+                elif realtime:
                     rt_stats = RealtimeStats(plant.dt)
 
                     def rt_progress(t, wall, st):
@@ -147,6 +151,9 @@ def simulate(run: Run, out_dir: str | Path = "runs/latest", turbine: Turbine | N
         writer.close()
         diagram.close()
     wall = t_stepped - t_wall0
+    if operator is not None:          # the run as operated: replayable with --from
+        rt_stats = operator.realtime_stats()
+        run = operator.operated_run(run)
     data = rec.data()
     if checkpoint is not None:
         checkpoint.close(status)
