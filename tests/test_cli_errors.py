@@ -35,13 +35,47 @@ BAD = [
     ("run --speed 0 --realtime", "--speed: realtime.speed: expected > 0"),
     ("wind --mean nan", "--mean: expected a finite number"),
     ("bench --tmax -1", "--tmax: expected a finite number"),
+    # found going through every option of every command (before: a traceback, accepted, or
+    # click's boxed multi-line usage text)
+    ("run --seed 99999999999999999999999", "--seed: seed: expected >= 0, <= 4294967295"),
+    ("run --dt-out 1e9 --tmax 1", "--dt-out: output.dt_out_s = 1000000000.0 s: expected an output interval "
+                                  "within the duration 1.0 s"),
+    ("run --modbus 127.0.0.1:99999", "--modbus: modbus: expected HOST:PORT with a port 1..65535; got "
+                                     "'127.0.0.1:99999'"),
+    ("run --turbine nosuch", "--turbine: no turbine 'nosuch': expected a process file"),
+    ("run --tmax abc", "--tmax: expected a number; got 'abc'"),
+    ("run --seed 1.5", "--seed: expected an integer; got '1.5'"),
+    ("run --tmaxx 3", "--tmaxx: expected an option of this command (see --help) (did you mean --tmax?); got "
+                      "an unknown option"),
+    ("wind --tmax", "--tmax: expected a value after the option; got none"),
+    ("run a.yaml b.yaml", "ARGUMENTS: expected no further arguments; got 'b.yaml'"),
+    ("bogus", "COMMAND: expected one of "),
+    ("init", "DECK: expected a value (it is required); got none"),
+    ("wind --out {file}/x", "--out: expected a folder that exists or can be made (Not a directory)"),
+    ("wind --class Z", "--class: expected an IEC turbulence category A+, A, B, C or an intensity; got 'Z'"),
+    ("wind --class nan", "--class: expected a finite number in 0..100"),
+    ("wind --scales foo", "--scales: expected iec_ed3, iec_ed2 or report; got 'foo'"),
+    ("linearize --out {file}/x", "--out: expected a folder that exists or can be made"),
+    ("dlc --out {file}/x", "--out: expected a folder that exists or can be made"),
+    ("dlc --controller garbage --out {dir}/camp", "--controller: expected builtin, rosco"),
+    ("cp-table --tsr garbage", "--tsr: expected START:STOP:STEP of finite numbers, STEP > 0, STOP >= START; "
+                               "got 'garbage'"),
+    ("cp-table --pitch -100:0:1", "--pitch: expected values in -90..90; got '-100:0:1'"),
+    ("bench --tmax 1 --out {dir}", "--out: expected a file name; got the folder"),
+    ("campaign {camp} --workers 0", "--workers: expected a whole number from 1 to 256; got 0"),
+    ("modes --out " + "a" * 300, f"'{'a' * 40}...': expected a file name the file system accepts (File name "
+                                 "too long); got a name of 300 characters"),
+    ("wind --turbine " + "a" * 300, "--turbine: expected a turbine name, a directory or a process file"),
 ]
 
 
 @pytest.mark.parametrize("line, names", BAD, ids=[b[0] for b in BAD])
 def test_bad_option_is_one_line_and_exit_2(line, names, tmp_path):
     (tmp_path / "file").write_text("not a folder")
-    args = line.replace("{file}", str(tmp_path / "file")).split()
+    (tmp_path / "camp").mkdir()
+    (tmp_path / "camp" / "manifest.json").write_text('{"set": "x", "cases": []}')
+    args = (line.replace("{file}", str(tmp_path / "file")).replace("{dir}", str(tmp_path))
+            .replace("{camp}", str(tmp_path / "camp")).split())
     if args[0] == "run":
         args += ["--out", str(tmp_path / "run")]
     r = CliRunner().invoke(app, args)

@@ -28,9 +28,47 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 import wtsim
 from wtsim.errors import ConfigError, ControllerError, WiringError
 
-app = typer.Typer(add_completion=False, no_args_is_help=True,
-                  help="wtsim: real-time process simulator of a complete wind turbine.")
 err = Console(stderr=True)
+
+
+class _Commands(typer.core.TyperGroup):
+    """wtsim's commands, with click's own parsing errors (a value of the wrong type, an
+    unknown or missing option, an unknown command) as wtsim's one line and exit 2."""
+
+    def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True, **extra):
+        from typer.core import _click
+        from wtsim.errors import usage_error_text
+        try:
+            rv = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        except _click.exceptions.NoArgsIsHelpError as e:   # `wtsim` alone: the help (printed), exit 2
+            if not standalone_mode:
+                raise
+            sys.exit(e.exit_code)
+        except _click.exceptions.UsageError as e:
+            if not standalone_mode:
+                raise
+            err.print(f"[bold red]error:[/] {escape(usage_error_text(e))}", highlight=False, soft_wrap=True)
+            sys.exit(2)
+        except OSError as e:
+            import errno
+            if e.errno != errno.ENAMETOOLONG:             # a name the user gave that no file can have
+                raise
+            name = str(e.filename or "")
+            err.print(f"[bold red]error:[/] {escape(repr(name[:40] + '...'))}: expected a file name the file system "
+                      f"accepts ({e.strerror}); got a name of {len(name)} characters", highlight=False, soft_wrap=True)
+            sys.exit(2)
+        except typer.Abort:
+            if not standalone_mode:
+                raise
+            err.print("Aborted!")
+            sys.exit(1)
+        if not standalone_mode:
+            return rv
+        sys.exit(rv if isinstance(rv, int) and not isinstance(rv, bool) else 0)
+
+
+app = typer.Typer(add_completion=False, no_args_is_help=True, cls=_Commands,
+                  help="wtsim: real-time process simulator of a complete wind turbine.")
 
 #: the start of the ``wtsim`` process's command [s, ``time.perf_counter()``], set by
 #: :func:`main`: the package's import, the first thing the process did
@@ -46,6 +84,7 @@ def _command_start() -> float:
 
 
 def _fail(msg: str, code: int) -> None:
+    msg = " ".join(str(msg).splitlines())           # one line, whatever a message carries
     err.print(f"[bold red]error:[/] {escape(msg)}", highlight=False, soft_wrap=True)
     raise typer.Exit(code)
 
@@ -58,12 +97,22 @@ def _number(option: str, value: float | None, lo: float, hi: float, what: str) -
 
 def _out_file(option: str, path: Path) -> None:
     """An output file whose folder exists (or can be made), else one line and exit 2."""
+    if Path(path).expanduser().is_dir():
+        _fail(f"--{option.lstrip('-')}: expected a file name; got the folder {str(path)!r}", 2)
     folder = Path(path).expanduser().parent
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as e:
         _fail(f"{option}: expected a file in a folder that exists or can be made ({e.strerror}); got "
               f"{str(path)!r}", 2)
+
+
+def _out_dir(option: str, path: Path) -> None:
+    """An output folder that exists or can be made, else one line and exit 2."""
+    try:
+        Path(path).expanduser().mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        _fail(f"{option}: expected a folder that exists or can be made ({e.strerror}); got {str(path)!r}", 2)
 
 
 def _internal_error(e: BaseException, log: Path, recorded: str = "") -> None:
@@ -342,6 +391,17 @@ def wind(
     _number("--tmax", tmax, 1.0, 1e5, "length of the realisation [s]")
     _number("--seed", seed, 0, 2 ** 32 - 1, "random seed")
     try:
+        _number("--class", float(turb_class), 0.0, 100.0, "turbulence intensity, a fraction or percent")
+    except ValueError:
+        if turb_class.upper() not in ("A+", "A", "B", "C"):
+            _fail(f"--class: expected an IEC turbulence category A+, A, B, C or an intensity; got {turb_class!r}", 2)
+    from wtsim.external.turbulence.spectra import turbulence_scales
+    try:
+        turbulence_scales(scales)
+    except ValueError:
+        _fail(f"--scales: expected iec_ed3, iec_ed2 or report; got {scales!r}", 2)
+    _out_dir("--out", out)
+    try:
         tb = load_turbine(turbine)
         res = write_wind_report(tb, mean, turb_class, rpm, tmax, seed, out, scales=scales,
                                 rotor_speed=nominal_rotor_speed(tb))
@@ -439,7 +499,17 @@ def cp_table(
     """Compute the steady Cp/Ct/Cq surface with the BEM and write it in ROSCO's format."""
     from wtsim.dynamics.aero.cp_table import write_cp_table
     from wtsim.model.turbine import load_turbine
+    from wtsim.dynamics.aero.cp_table import parse_range_spec
     _number("--wind", wind, 0.1, 70.0, "wind speed of the surface [m/s]")
+    for option, spec, lo, hi in (("--tsr", tsr, 0.0, 100.0), ("--pitch", pitch, -90.0, 90.0)):
+        try:
+            values = parse_range_spec(spec)
+        except ValueError as e:
+            why = str(e).split(": ", 1)[-1]
+            _fail(f"{option}: expected START:STOP:STEP of finite numbers, STEP > 0, STOP >= START"
+                  + (f" ({why})" if why.startswith("too many") else "") + f"; got {spec!r}", 2)
+        if not (lo <= values[0] and values[-1] <= hi):
+            _fail(f"{option}: expected values in {lo:g}..{hi:g}; got {spec!r}", 2)
     _out_file("--out", out)
     try:
         write_cp_table(load_turbine(turbine), tsr_spec=tsr, pitch_spec=pitch, out=out, wind_m_s=wind)
@@ -485,6 +555,7 @@ def linearize(
     """Build (or load from the cache) the structural working-point set and write it out."""
     from wtsim.model.derive import linearize as build
     from wtsim.model.turbine import load_turbine
+    _out_dir("--out", out)
     try:
         wps, path = build(load_turbine(turbine), out)
     except ConfigError as e:
@@ -501,6 +572,12 @@ def dlc(
 ) -> None:
     """Write a campaign of IEC 61400-1 design load cases (scenario files + manifest)."""
     from wtsim.campaign.dlc import write_campaign
+    from wtsim.model.run import Run
+    try:
+        Run._controller(controller)
+    except ValueError as e:
+        _fail(f"--controller: {e}" + ("" if "; got " in str(e) else f"; got {controller!r}"), 2)
+    _out_dir("--out", out)
     try:
         paths = write_campaign(set_name, out, quick=quick, controller=controller)
     except ConfigError as e:
@@ -520,6 +597,8 @@ def campaign(
 
     if not (folder / "manifest.json").is_file():
         _fail(f"{folder}: no manifest.json (write one with wtsim dlc)", 2)
+    if workers is not None and not 1 <= workers <= 256:
+        _fail(f"--workers: expected a whole number from 1 to 256; got {workers}", 2)
     progress = Progress(TextColumn("[bold]cases {task.completed:.0f}/{task.total:.0f}"), BarColumn(),
                         TextColumn("{task.fields[last]}"), TimeElapsedColumn(), console=err,
                         disable=not err.is_terminal)

@@ -106,8 +106,22 @@ def _get(d: dict, key: str, file: Path):
     return d[key]
 
 
+#: physically possible ranges (inclusive) of the deck values wtsim uses, generous for any
+#: turbine from a few kW to beyond 20 MW: a value outside is a typo, not a design
+_BOUNDS: dict[str, tuple[float, float]] = {
+    "TipRad": (0.0, 500.0), "HubRad": (0.0, 50.0), "PreCone(1)": (-45.0, 45.0), "PreCone1": (-45.0, 45.0),
+    "NumBl": (1, 3), "BldNodes": (1, 1000), "AdjBlMs": (0.0, 10.0), "TowerHt": (0.0, 1000.0),
+    "Twr2Shft": (-50.0, 50.0), "OverHang": (-50.0, 50.0), "ShftTilt": (-30.0, 30.0), "HubMass": (0.0, 1e7),
+    "HubIner": (0.0, 1e10), "GenIner": (0.0, 1e10), "GBRatio": (0.0, 1e4), "GBoxEff": (0.0, 100.0),
+    "DTTorSpr": (0.0, 1e14), "DTTorDmp": (0.0, 1e13), "GenEff": (0.0, 100.0), "AirDens": (0.0, 10.0),
+    "Gravity": (0.0, 100.0), "TowerBsHt": (-1000.0, 1000.0), "NacMass": (0.0, 1e8), "NacYIner": (0.0, 1e11),
+    "HSSBrTqF": (0.0, 1e9), "HSSBrDT": (0.0, 1e6), "Ptch_Cntrl": (0, 1), "WtrDpth": (0.0, 1e4),
+}
+
+
 def _num(d: dict, key: str, file: Path, default: float | None = None) -> float:
-    """A finite number from an openfast_io dictionary (``default`` when absent)."""
+    """A finite number from an openfast_io dictionary (``default`` when absent), within the
+    key's physical range (:data:`_BOUNDS`)."""
     v = d.get(key, default)
     if v is None:
         raise ConfigError(file, key, "expected a number; missing from the OpenFAST input")
@@ -117,7 +131,21 @@ def _num(d: dict, key: str, file: Path, default: float | None = None) -> float:
         raise ConfigError(file, key, f"expected a number; got {v!r}") from None
     if not math.isfinite(x):
         raise ConfigError(file, key, f"expected a finite number; got {v!r}")
+    lo, hi = _BOUNDS.get(key, (-math.inf, math.inf))
+    if not lo <= x <= hi:
+        raise ConfigError(file, key, f"expected a number in {lo:g}..{hi:g}; got {v!r}")
     return x
+
+
+def _table(d: dict, key: str, file: Path) -> np.ndarray:
+    """A column of finite numbers from an openfast_io dictionary (a blade table's)."""
+    try:
+        a = np.asarray(d[key], dtype=float).ravel()
+    except (KeyError, TypeError, ValueError):
+        raise ConfigError(file, key, f"expected a column of numbers; got {str(d.get(key))[:60]!r}") from None
+    if not np.all(np.isfinite(a)):
+        raise ConfigError(file, key, f"expected finite numbers; got {np.count_nonzero(~np.isfinite(a))} NaN/inf")
+    return a
 
 
 def _is_default(v) -> bool:
@@ -269,9 +297,18 @@ def read_deck(fst: str | Path) -> DeckData:
     hub = _num(ed, "HubRad", ed_file)
     pc_key = "PreCone(1)" if "PreCone(1)" in ed else "PreCone1"
     precone = np.radians(_num(ed, pc_key, ed_file))
-    nb = int(_get(ed, "NumBl", ed_file))
-    m_b, j_b = blade_mass_and_inertia(bl["BlFract"], bl["BMassDen"], _num(bl, "AdjBlMs", ed_file),
-                                      tip, hub, precone, int(_get(ed, "BldNodes", ed_file)))
+    nb = int(_num(ed, "NumBl", ed_file))
+    blade_file = ed_file.parent / str(ed.get("BldFile1", "")).strip('"')
+    fract, mass_den = _table(bl, "BlFract", blade_file), _table(bl, "BMassDen", blade_file)
+    if fract.size != mass_den.size or fract.size < 2 or np.any(np.diff(fract) < 0) or \
+            not (fract[0] >= 0 and fract[-1] <= 1) or np.any(mass_den < 0):
+        raise ConfigError(blade_file, "BlFract", "expected BlFract rising from 0 to 1 with a BMassDen >= 0 at each "
+                          f"station; got {fract.size} fractions and {mass_den.size} densities")
+    m_b, j_b = blade_mass_and_inertia(fract, mass_den, _num(bl, "AdjBlMs", ed_file),
+                                      tip, hub, precone, int(_num(ed, "BldNodes", ed_file)))
+    if not (math.isfinite(m_b) and m_b > 0 and math.isfinite(j_b)):
+        raise ConfigError(ed_file.parent / str(ed.get("BldFile1", "")).strip('"'), "BMassDen",
+                          f"expected finite, positive mass densities (blade mass > 0); got a blade of {m_b:g} kg")
     tower_ht = _num(ed, "TowerHt", ed_file)
     twr2shft = _num(ed, "Twr2Shft", ed_file)
     overhang = _num(ed, "OverHang", ed_file)

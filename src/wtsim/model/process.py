@@ -29,7 +29,7 @@ from wtsim.sim.block import Params
 
 
 class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class OperationSpec(Strict):
@@ -333,17 +333,56 @@ def _loc(err: dict) -> str:
     return ".".join(str(x) for x in err["loc"])
 
 
+#: libyaml's parser where PyYAML has it (ten times faster on a process file), else PyYAML's
+_YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+def yaml_problem(e: yaml.YAMLError) -> str:
+    """A YAML syntax error in one line: where (line, column) and what."""
+    mark = getattr(e, "problem_mark", None) or getattr(e, "context_mark", None)
+    where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+    what = " ".join(str(getattr(e, "problem", None) or e).split())
+    return f"expected valid YAML{where}; got {what}"
+
+
+def parse_yaml(text: str, path: Path | None):
+    """``text`` parsed as YAML, or a ConfigError naming ``path`` (one line)."""
+    try:
+        return yaml.load(text, Loader=_YAML_LOADER)
+    except yaml.YAMLError as e:
+        raise ConfigError(path, None, yaml_problem(e)) from None
+    except RecursionError:
+        raise ConfigError(path, None, "expected YAML nested less deeply; got too deep a nesting") from None
+
+
 def read_yaml_mapping(path: Path, what: str) -> dict:
     """The top-level mapping of a YAML file, or a ConfigError naming the file."""
     if not path.is_file():
         raise ConfigError(path, None, f"{what} not found")
     try:
-        raw = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as e:
-        raise ConfigError(path, None, f"not valid YAML: {e}") from None
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as e:
+        raise ConfigError(path, None, f"expected a UTF-8 text file; got byte {e.object[e.start]:#04x} at "
+                          f"offset {e.start}") from None
+    except OSError as e:
+        raise ConfigError(path, None, f"cannot read the file: {e.strerror or e}") from None
+    raw = parse_yaml(text, path)
     if not isinstance(raw, dict):
-        raise ConfigError(path, None, "expected a mapping of keys at the top level")
+        raise ConfigError(path, None, f"expected a mapping of keys at the top level; got {type(raw).__name__}")
     return raw
+
+
+def non_finite_key(raw, prefix: str = "") -> tuple[str, float] | None:
+    """The first key (``a.b.0``) holding a NaN or infinite number in a parsed file, if any."""
+    import math
+    if isinstance(raw, float) and not math.isfinite(raw):
+        return prefix, raw
+    items = raw.items() if isinstance(raw, dict) else enumerate(raw) if isinstance(raw, list) else ()
+    for k, v in items:
+        hit = non_finite_key(v, f"{prefix}.{k}" if prefix else str(k))
+        if hit is not None:
+            return hit
+    return None
 
 
 def config_error(path: Path, e: ValidationError, root) -> ConfigError:
@@ -406,16 +445,16 @@ def load_process_file(path: str | Path) -> ProcessFile:
 def load_process_text(text: str, path: Path) -> ProcessFile:
     """A process file held in memory (``path`` names it in errors and is the base of its
     relative paths): the turbine derived from a deck (``wtsim.model.from_deck``)."""
-    try:
-        raw = yaml.safe_load(text)
-    except yaml.YAMLError as e:
-        raise ConfigError(path, None, f"not valid YAML: {e}") from None
+    raw = parse_yaml(text, path)
     if not isinstance(raw, dict):
         raise ConfigError(path, None, "expected a mapping of keys at the top level")
     return validate_process(_with_base(path, raw), path)
 
 
 def validate_process(raw: dict, path: Path) -> ProcessFile:
+    bad = non_finite_key(raw)            # every section's numbers, the blocks' own parameters too
+    if bad is not None:
+        raise ConfigError(path, bad[0], f"expected a finite number; got {bad[1]!r}")
     try:
         return ProcessFile.model_validate(raw)
     except ValidationError as e:

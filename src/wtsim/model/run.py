@@ -96,7 +96,7 @@ class Run(_Strict):
                             "'regular:H,T[,DIR]' or 'calm' (offshore turbines)")
     devices: bool = Field(False, description="peripheral devices and thermal networks in the plant")
     duration_s: float = Field(gt=0, le=1e6, description="simulated time [s]")
-    seed: int = Field(0, ge=0, description="seed of every random source")
+    seed: int = Field(0, ge=0, le=2 ** 32 - 1, description="seed of every random source")
     wind: WindSpec
     ambient_temperature_c: float = Field(10.0, ge=-40, le=50, description="ambient temperature [degC] "
                                          "(with the devices)")
@@ -148,6 +148,10 @@ class Run(_Strict):
 
     @model_validator(mode="after")
     def _consistent(self):
+        dt_out = self.output.dt_out_s
+        if dt_out is not None and dt_out > self.duration_s:
+            raise ValueError(f"output.dt_out_s = {dt_out} s: expected an output interval within the duration "
+                             f"{self.duration_s} s")
         sf = self.output.stats_from_s
         if sf is not None and sf >= self.duration_s:
             raise ValueError(f"output.stats_from_s = {sf} s: statistics need t >= stats_from_s inside the "

@@ -45,6 +45,14 @@ def builtin_turbine_dirs() -> list[Path]:
 
 
 def find_process_file(turbine: str | Path) -> Path:
+    try:
+        return _find_process_file(turbine)
+    except OSError as e:              # a name the file system refuses (too long, ...)
+        raise ConfigError(None, "--turbine", f"expected a turbine name, a directory or a process file; got "
+                          f"{str(turbine)[:80]!r} ({e.strerror or e})") from None
+
+
+def _find_process_file(turbine: str | Path) -> Path:
     p = Path(turbine).expanduser()
     if p.is_file():
         return p

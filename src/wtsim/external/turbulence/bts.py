@@ -33,6 +33,7 @@ InflowWind ``InflowWind_IO.f90`` (full-field reading).
 from __future__ import annotations
 
 import math
+import struct
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -80,6 +81,7 @@ def read_bts(path: str | Path) -> FullField:
     p = Path(path)
     if not p.is_file():
         raise ConfigError(p, None, "TurbSim full-field file not found")
+    _check_bts_header(p)
     from openfast_io.turbsim_file import TurbSimFile
     try:
         ts = TurbSimFile(str(p))
@@ -88,12 +90,50 @@ def read_bts(path: str | Path) -> FullField:
     u = np.ascontiguousarray(np.asarray(ts["u"][0], dtype=np.float64))   # (nt, ny, nz)
     if u.ndim != 3 or min(u.shape) < 2:
         raise ConfigError(p, None, f"full field must have >= 2 points per axis, got {u.shape}")
+    if not np.all(np.isfinite(u)):
+        raise ConfigError(p, "u", f"expected finite wind speeds; got {np.count_nonzero(~np.isfinite(u))} NaN/inf")
     dt = float(ts["dt"])
     if not dt > 0:
         raise ConfigError(p, "dt", f"time step must be > 0, got {dt}")
     return FullField(u, np.asarray(ts["y"], float), np.asarray(ts["z"], float), dt,
                      float(ts["zRef"]), float(ts["uRef"]), int(ts["ID"]) == 8,
                      str(ts.get("info", "")))
+
+
+_BTS_HEAD = struct.Struct("<h4l6f6fl")
+
+
+def _check_bts_header(p: Path) -> None:
+    """The header of a ``.bts`` file read before the field: identifier, counts, steps and
+    scales finite and sensible, and the file as long as the counts say (a broken header
+    would otherwise ask for terabytes)."""
+    size = p.stat().st_size
+    if size < _BTS_HEAD.size:
+        raise ConfigError(p, None, f"cannot read the .bts file: expected at least its {_BTS_HEAD.size}-byte header; "
+                          f"got {size} bytes")
+    with open(p, "rb") as f:
+        h = _BTS_HEAD.unpack(f.read(_BTS_HEAD.size))
+    ident, nz, ny, ntwr, nt = h[:5]
+    dz, dy, dt, uhub, zhub, zbot = h[5:11]
+    scales, nchar = h[11:17], h[17]
+    if ident not in (7, 8):
+        raise ConfigError(p, "ID", f"expected 7 or 8 (a TurbSim full field); got {ident}")
+    for key, v, lo in (("NumGrid_Z", nz, 2), ("NumGrid_Y", ny, 2), ("NumTwr", ntwr, 0), ("NumSteps", nt, 2),
+                       ("nChar", nchar, 0)):
+        if v < lo:
+            raise ConfigError(p, key, f"expected a count >= {lo}; got {v}")
+    for key, v in (("dz", dz), ("dy", dy), ("dt", dt)):
+        if not (math.isfinite(v) and v > 0):
+            raise ConfigError(p, key, f"expected a finite step > 0; got {v!r}")
+    for key, v in (("HubSpeed", uhub), ("HubHeight", zhub), ("Zbottom", zbot)):
+        if not math.isfinite(v):
+            raise ConfigError(p, key, f"expected a finite number; got {v!r}")
+    if not all(math.isfinite(v) for v in scales) or 0.0 in scales[0::2]:
+        raise ConfigError(p, "scale", f"expected finite scales (non-zero) and offsets; got {scales}")
+    need = _BTS_HEAD.size + nchar + nt * (3 * ny * nz + 3 * ntwr) * 2
+    if size < need:
+        raise ConfigError(p, None, f"expected {need} bytes for {nt} steps of {ny} x {nz} points; got {size} "
+                          "(truncated?)")
 
 
 @njit(cache=True)
