@@ -629,6 +629,80 @@ def campaign(
         raise typer.Exit(1)
 
 
+@app.command("test")
+def test_(
+    paths: Optional[list[Path]] = typer.Argument(None, help="scenario files with expect: checks, or folders "
+                                                 "of them"),
+    suite: Optional[str] = typer.Option(None, help="generate and run a test suite: commissioning"),
+    turbine: str = typer.Option("nrel5mw", help="with --suite: turbine name, directory or process file"),
+    controller: Optional[str] = typer.Option(None, help="builtin | rosco | LIB.so:PARAMFILE | udp://HOST:PORT "
+                                             "(replaces the scenarios'; with --suite default rosco)"),
+    out: Path = typer.Option(Path("runs/test"), help="output folder: runs/, report.html, verdicts.json "
+                             "(and suite/ with --suite)"),
+    junit: Optional[Path] = typer.Option(None, help="write the verdicts as JUnit XML (one testcase per check)"),
+    workers: Optional[int] = typer.Option(None, help="LocalCluster worker processes [default: one per core]"),
+    list_: bool = typer.Option(False, "--list", help="with --suite: list the scenarios and their checks"),
+) -> None:
+    """Run scenarios with pass/fail checks (expect:) and give the verdicts: a table, JUnit
+    XML and an HTML report; exit 1 when a check fails, 2 on bad input."""
+    from wtsim.post import verdicts as vd
+    if suite is not None and suite != "commissioning":
+        _fail(f"--suite: expected commissioning; got {suite!r}", 2)
+    if suite is None and list_:
+        _fail("--list: expected with --suite commissioning", 2)
+    if suite is None and not paths:
+        _fail("PATHS: expected scenario files or folders (or --suite commissioning); got none", 2)
+    if suite is not None and paths:
+        _fail("--suite: give scenario files or --suite, not both", 2)
+    if workers is not None and not 1 <= workers <= 64:
+        _fail(f"--workers: expected a whole number from 1 to 64; got {workers}", 2)
+    if junit is not None:
+        _out_file("--junit", junit)
+    try:
+        if suite is not None:
+            from wtsim.campaign.commissioning import commissioning_cases, write_suite
+            cases = commissioning_cases(turbine, controller or "rosco")
+            if list_:
+                for c in cases:
+                    print(f"{c.name}: {c.description}")
+                    for chk in c.checks:
+                        print(f"    {chk}")
+                return
+            files = write_suite(cases, out)
+            controller = None
+            print(f"{len(files)} scenarios written to {out / 'suite'}")
+        else:
+            files = vd.collect_files(paths)
+        loaded = vd.load_scenarios(files, controller)
+    except ConfigError as e:
+        _fail(str(e), 2)
+    progress = Progress(TextColumn("[bold]scenarios {task.completed:.0f}/{task.total:.0f}"), BarColumn(),
+                        TextColumn("{task.fields[last]}"), TimeElapsedColumn(), console=err,
+                        disable=not err.is_terminal)
+    out.mkdir(parents=True, exist_ok=True)
+    with progress:
+        task = progress.add_task("test", total=len(loaded), last="")
+
+        def cb(done, total, name, failed):
+            progress.update(task, completed=done, total=total, last=("FAILED " if failed else "") + name)
+
+        try:
+            results = vd.run_scenarios(loaded, out, workers=workers, progress=cb)
+        except ConfigError as e:
+            _fail(str(e), 2)
+    vd.print_table(results, Console(width=None if sys.stdout.isatty() else 160))
+    vd.write_json(results, out)
+    rep = vd.write_html(results, out)
+    extra = ""
+    if junit is not None:
+        extra = f"  junit: {vd.write_junit(results, junit)}"
+    c = vd.counts(results)
+    print(f"{c['tests']} checks in {len(results)} scenarios: {c['tests'] - c['failures'] - c['errors']} passed, "
+          f"{c['failures']} failed, {c['errors']} errors; report: {rep}{extra}")
+    if c["failures"] or c["errors"]:
+        raise typer.Exit(1)
+
+
 @app.command()
 def bench(
     tmax: float = typer.Option(600.0, help="simulated time per configuration [s]"),

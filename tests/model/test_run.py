@@ -40,7 +40,9 @@ def test_every_option_sets_one_run_field_and_is_a_cli_option():
             model = model.model_fields[part].annotation
         assert path[-1] in model.model_fields, (name, path)
     cmd = typer.main.get_command(app).commands["run"]
-    cli = {p.name for p in cmd.params if p.param_type_name == "option"} - {"from_", "out", "turbulence"}
+    # how the command executes the run, not the run: outputs, checkpoints, the operator page
+    command_only = {"from_", "out", "turbulence", "checkpoint_every", "resume", "ui"}
+    cli = {p.name for p in cmd.params if p.param_type_name == "option"} - command_only
     assert cli <= set(OPTIONS), cli - set(OPTIONS)
     assert set(OPTIONS) - cli == {"initial_state", "faults", "commands"}      # scenario-file only
 

@@ -43,9 +43,9 @@ import hashlib
 import json
 import re
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from wtsim.errors import ConfigError
 from wtsim.model.process import config_error, read_yaml_mapping
@@ -79,6 +79,16 @@ class OutputSpec(_Strict):
     plot: bool = Field(True, description="write plot.png of the main channels")
 
 
+def _expect_entry(text: str) -> str:
+    """One ``expect:`` check, parsed (:mod:`wtsim.post.requirements`) to reject a malformed one."""
+    from wtsim.post.requirements import RequirementError, parse_check
+    try:
+        parse_check(text)
+    except RequirementError as e:
+        raise ValueError(str(e)) from None
+    return text
+
+
 class Run(_Strict):
     """One simulation run (see the module docstring)."""
     turbine: str = Field("nrel5mw", description="turbine name, directory with process.yaml, or process file")
@@ -106,6 +116,9 @@ class Run(_Strict):
     faults: tuple[Fault, ...] = ()
     commands: tuple[Command, ...] = ()
     output: OutputSpec = OutputSpec()
+    expect: tuple[Annotated[str, AfterValidator(_expect_entry)], ...] = Field(
+        (), description="pass/fail checks over the run's channels, states and events, read by `wtsim test` "
+        "(grammar: wtsim.post.requirements), e.g. 'max(RotSpeed) < 1.15 * rated(RotSpeed)', 'no trip'")
     realtime: RealtimeSpec = RealtimeSpec()
     modbus: str | None = Field(None, description="serve a Modbus TCP server at HOST:PORT")
     allow_remote: bool = Field(False, description="allow binding a network bridge to a non-loopback address")
@@ -167,11 +180,22 @@ class Run(_Strict):
             if c.at_s >= self.duration_s:
                 raise ValueError(f"commands.{i}.at_s = {c.at_s} s lies beyond the duration "
                                  f"{self.duration_s} s")
+        if self.expect:
+            from wtsim.post.requirements import check_against_run, parse_check
+            for i, text in enumerate(self.expect):
+                bad = check_against_run(parse_check(text), self.duration_s, len(self.faults), len(self.commands))
+                if bad is not None:
+                    raise ValueError(f"expect.{i}: {bad}; got {text!r}")
         return self
 
     def record(self) -> dict:
-        """The run as plain data (JSON types), as ``summary.json`` and ``run.yaml`` hold it."""
-        return self.model_dump(mode="json")
+        """The run as plain data (JSON types), as ``summary.json`` and ``run.yaml`` hold it
+        (``expect`` only when the run has checks: a run without them records, and digests,
+        as before they existed)."""
+        rec = self.model_dump(mode="json")
+        if not rec.get("expect"):
+            rec.pop("expect", None)
+        return rec
 
     def digest(self) -> str:
         """12 hex digits of a hash of the whole description: equal runs, equal digests."""
@@ -276,10 +300,24 @@ def _run_error(e: ValidationError, given: dict, base_file: Path | None) -> Confi
     if not loc:           # a check across fields: its message starts with the key it names
         m = re.match(r"([a-z_][\w.]*)[ :]", ce.problem)
         loc = tuple(m.group(1).split(".")) if m else ()
+    if loc[:1] == ("expect",) and len(loc) > 1 and base_file is not None:
+        ce = _expect_error(ce, base_file, loc)
     for path, name in given.items():
         if loc[:len(path)] == path:
             return ConfigError(option_flag(name), ce.key, ce.problem)
     return ce
+
+
+def _expect_error(ce: ConfigError, base_file: Path, loc: tuple) -> ConfigError:
+    """A bad ``expect:`` entry's error with the file's line of the entry in its key."""
+    from wtsim.post.requirements import expect_line
+    try:
+        i = int(loc[1])
+    except ValueError:
+        return ce
+    line = expect_line(base_file, i)
+    problem = re.sub(r"^expect\.\d+: ", "", ce.problem)
+    return ConfigError(ce.file, f"expect.{i}" + (f" (line {line})" if line else ""), problem)
 
 
 def _absolute(text: str, base: Path) -> str:
