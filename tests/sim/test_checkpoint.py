@@ -39,11 +39,12 @@ def _kill_after_checkpoint(args: list[str], out: Path, after_s: float, timeout_s
     try:
         while time.monotonic() < t_end:
             if ck.is_file():
-                t = read_checkpoint_meta(ck)[0]["t"]
-                if t >= after_s:
+                meta = read_checkpoint_meta(ck)[0]
+                # past the checkpoint, and wtsim.out written beyond it: the resume must cut it back
+                if meta["t"] >= after_s and (out / "wtsim.out").stat().st_size > meta["out_position"]:
                     os.kill(p.pid, signal.SIGKILL)
                     p.wait(30)
-                    return t
+                    return meta["t"]
             if p.poll() is not None:
                 pytest.fail(f"the run ended before its checkpoint at {after_s} s: {log.read_text()}")
             time.sleep(0.005)
