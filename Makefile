@@ -17,7 +17,7 @@ $(STAMP): pyproject.toml requirements.lock
 	$(PY) -m pip install --quiet --no-deps rosco==2.10.6
 	$(PY) -m pip install --quiet --no-deps -e .
 	@echo "compiling the NREL 5-MW's plants once (wtsim warmup; minutes on a fresh machine)"
-	$(VENV)/bin/wtsim warmup
+	$(VENV)/bin/wtsim warmup || echo "warm-up incomplete: those plants compile on their first run"
 	touch $(STAMP)
 
 run: $(STAMP)
