@@ -120,6 +120,15 @@ def test_suite_files_parse_and_carry_rated_winds(turbine, tmp_path):
     assert op.cut_in_wind_m_s < u_r < op.cut_out_wind_m_s
     assert runs["startup_rated_wind"].wind.spec == f"{round(u_r, 1):g}"
     assert runs["eog_rated_wind"].wind.spec == f"eog:{round(u_r, 1):g}@10"
-    assert all(r.duration_s <= 180 for r in runs.values())
+    # the start-up window: the supervisor's ramp from feather and the spin-up allowance, or the least
+    import re
+    from wtsim.campaign.commissioning import START_ALLOWANCE_S, START_WINDOW_MIN_S
+    sup = tb.process.supervisor
+    ramp = sup.feather_deg / sup.startup_rate_deg_s
+    check = next(e for e in runs["startup_rated_wind"].expect if e.startswith("state == production"))
+    window = float(re.search(r"within (\S+) s", check).group(1))
+    assert window == START_WINDOW_MIN_S or ramp + START_ALLOWANCE_S <= window < ramp + START_ALLOWANCE_S + 10
+    assert runs["startup_rated_wind"].duration_s == window + 20
+    assert all(r.duration_s <= 300 for r in runs.values())
     assert runs["yaw_misalignment_recovery"].devices and runs["yaw_misalignment_recovery"].wind.yaw_error_deg == 20
     assert "# wtsim commissioning suite" in paths[0].read_text()

@@ -12,9 +12,11 @@ Scenarios (each tens of seconds to two minutes of simulated time):
 
 * start-up from parked at low, rated and high wind: production reached, no trip, the
   generator speed below the overspeed trip level less 5 % of rated (a transient of normal
-  operation must not trip);
-* normal stop and emergency stop from partial and full load: parked in time, no trip, no
-  overspeed, the pitch rate within the actuator's limit;
+  operation must not trip); "in time" is the supervisor's pitch ramp from feather at its
+  start-up rate and an allowance for the spin-up (:data:`START_ALLOWANCE_S`);
+* normal stop and emergency stop from partial and full load: parked in time (the ramp to
+  feather at the stop's rate and :data:`STOP_ALLOWANCE_S`), no trip, no overspeed, the pitch
+  rate within the actuator's limit;
 * overspeed with a stuck blade (IEC 61400-1 DLC 2.1/2.2, a control system fault): the
   overspeed trip, the speed below the maximum n_max (:data:`NMAX_OVER_TRIP` x the trip
   level n_A: IEC 61400-1 ed. 3, 3.30 and 7.4.3), parked afterwards;
@@ -54,6 +56,21 @@ TRANSIENT_MARGIN = 0.05
 #: (IEC 61400-1 ed. 3, 3.30 and 7.4.3 leave n_max to the design; 1.125 n_A, i.e. 1.35 x rated
 #: for a trip at 1.2 x rated, is the value wtsim writes: edit it to the design's)
 NMAX_OVER_TRIP = 1.125
+#: start-up: after the supervisor's pitch ramp from feather (feather / startup rate), this
+#: allowance [s] for the rotor to spin up to the cut-in speed and the generator to connect;
+#: the window is at least START_WINDOW_MIN_S
+START_ALLOWANCE_S = 50.0
+START_WINDOW_MIN_S = 100.0
+#: stops: after the pitch ramp to feather at the stop's rate, this allowance [s] for the rotor
+#: to slow to the brake speed; the windows are at least the STOP_WINDOW_MIN_S of each stop
+STOP_ALLOWANCE_S = 25.0
+STOP_WINDOW_MIN_S = {"normal_stop": 60.0, "emergency_stop": 40.0}
+
+
+def _window(ramp_s: float, allowance_s: float, least_s: float) -> float:
+    """A check's time window [s]: the ramp and the allowance, up to the next 10 s, at least
+    ``least_s``."""
+    return max(least_s, 10.0 * math.ceil((ramp_s + allowance_s) / 10.0 - 1e-9))
 
 
 @dataclass(frozen=True)
@@ -111,15 +128,20 @@ def commissioning_cases(turbine_name: str, controller: str, turbine=None) -> lis
         sc["expect"] = expect
         return SuiteCase(name, desc, sc)
 
+    t_start = _window(sup.feather_deg / sup.startup_rate_deg_s, START_ALLOWANCE_S, START_WINDOW_MIN_S)
+    stop_rate = {"normal_stop": sup.normal_stop_rate_deg_s, "emergency_stop": sup.emergency_rate_deg_s}
+
     def startup(name, u, label):
-        return case(name, f"start-up from parked at {label} wind ({u:g} m/s)", 120, u, [
-            "state == production within 100 s after command",
+        end = t_start + 20.0
+        return case(name, f"start-up from parked at {label} wind ({u:g} m/s)", end, u, [
+            f"state == production within {t_start:g} s after command",
             "no trip",
             f"max(GenSpeed) < {transient:g} * rated(GenSpeed)",
-            "min(GenSpeed, 110..120) > 0",
+            f"min(GenSpeed, {end - 10:g}..{end:g}) > 0",
         ], initial_state="parked", commands=[{"at_s": 2.0, "command": "start"}])
 
-    def stop(name, u, label, command, within):
+    def stop(name, u, label, command):
+        within = _window(sup.feather_deg / stop_rate[command], STOP_ALLOWANCE_S, STOP_WINDOW_MIN_S[command])
         return case(name, f"{command.replace('_', ' ')} from {label} load ({u:g} m/s)", 20 + within, u, [
             f"state == parked within {within:g} s after command",
             "no trip",
@@ -131,10 +153,10 @@ def commissioning_cases(turbine_name: str, controller: str, turbine=None) -> lis
         startup("startup_low_wind", u_low, "low"),
         startup("startup_rated_wind", u_rated, "rated"),
         startup("startup_high_wind", u_high, "high"),
-        stop("normal_stop_partial_load", u_part, "partial", "normal_stop", 60),
-        stop("normal_stop_full_load", u_above, "full", "normal_stop", 60),
-        stop("emergency_stop_partial_load", u_part, "partial", "emergency_stop", 40),
-        stop("emergency_stop_full_load", u_above, "full", "emergency_stop", 40),
+        stop("normal_stop_partial_load", u_part, "partial", "normal_stop"),
+        stop("normal_stop_full_load", u_above, "full", "normal_stop"),
+        stop("emergency_stop_partial_load", u_part, "partial", "emergency_stop"),
+        stop("emergency_stop_full_load", u_above, "full", "emergency_stop"),
         case("overspeed_stuck_blade", "overspeed with blade 1's pitch stuck, wind step to cut-out", 80,
              f"step:{u_above:g},{op.cut_out_wind_m_s:g}@15", [
                  "trip == overspeed within 40 s after fault",
