@@ -105,17 +105,32 @@ def digest(*parts) -> str:
     return h.hexdigest()[:24]
 
 
-def save_npz(path: str | os.PathLike, arrays: Mapping[str, np.ndarray]) -> Path:
-    """Write ``arrays`` to ``path`` (compressed ``.npz``), whole or not at all: into a
-    temporary file of this process first, then renamed into place.  Returns the path."""
+def save_npz(path: str | os.PathLike, arrays: Mapping[str, np.ndarray], *, compress: bool = True,
+             durable: bool = False) -> Path:
+    """Write ``arrays`` to ``path`` (``.npz``), whole or not at all: into a temporary file of
+    this process first, then renamed into place.  ``compress``: zip-deflated (the caches);
+    ``durable``: the file and its folder ``fsync``-ed, so that the renamed file is on disk
+    (a checkpoint).  Returns the path."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(f".{os.getpid()}.tmp.npz")
+    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.npz")
     try:
-        np.savez_compressed(tmp, **arrays)
+        with open(tmp, "wb") as fh:
+            (np.savez_compressed if compress else np.savez)(fh, **arrays)
+            if durable:
+                fh.flush()
+                os.fsync(fh.fileno())
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
+    if durable:
+        fd = os.open(path.parent, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        except OSError:
+            pass
+        finally:
+            os.close(fd)
     return path
 
 

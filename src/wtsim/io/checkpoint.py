@@ -52,6 +52,7 @@ from pathlib import Path
 
 import numpy as np
 
+from wtsim.derived_cache import save_npz
 from wtsim.errors import ConfigError, ControllerError
 from wtsim.sim.runner import DiskRows
 
@@ -118,22 +119,6 @@ def rosco_logging_off(param_file: Path) -> bool:
     if changed:
         Path(param_file).write_text("".join(lines), encoding="utf-8")
     return changed
-
-
-def _atomic_savez(path: Path, arrays: dict) -> None:
-    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp")
-    with open(tmp, "wb") as fh:
-        np.savez(fh, **arrays)
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
-    fd = os.open(path.parent, os.O_RDONLY)
-    try:
-        os.fsync(fd)
-    except OSError:
-        pass
-    finally:
-        os.close(fd)
 
 
 def read_checkpoint_meta(path: Path) -> tuple[dict, dict]:
@@ -379,7 +364,7 @@ class Checkpointing:
 
     def _write_now(self, arrays: dict) -> None:
         try:
-            _atomic_savez(self.file, arrays)
+            save_npz(self.file, arrays, compress=False, durable=True)
         except Exception as e:  # noqa: BLE001 - raised by the next checkpoint, noted in the summary
             self._error = e
 
