@@ -14,9 +14,9 @@ state inside the loaded library.  wtsim loads a private copy per case anyway.
   next ones) and keeps, between cases: its imports (loaded when it joins, by
   :class:`WarmWorker`), the loaded turbines (re-read when a file they come from
   changed), the compiled step modules (kept in ``sys.modules`` by the scheduler's
-  code generator) and the per-block cost calibration of each diagram (keyed by
-  the diagram's generated source: measured at the first case of a configuration
-  on that worker).  Each case builds its plant afresh, so no state is shared.
+  code generator) and the per-block cost calibration of each diagram
+  (:func:`wtsim.sim.profile.block_costs_us` measures each generated step once per
+  process: at the first case of a configuration on that worker).  Each case builds its plant afresh, so no state is shared.
   Cases are dispatched one at a time per worker, each worker staying on one
   configuration (:func:`config_key`: turbine, controller, wind kind, faults,
   models) while that configuration has cases left.
@@ -98,8 +98,8 @@ def is_done(result_dir: Path, digest: str) -> bool:
 
 
 # --------------------------------------------------------------- worker side
-#: per worker process: loaded turbines, cost calibrations, configurations seen
-_WORKER: dict = {"turbines": {}, "costs": {}, "configs": set()}
+#: per worker process: loaded turbines, configurations seen
+_WORKER: dict = {"turbines": {}, "configs": set()}
 
 
 def _files_signature(files) -> tuple:
@@ -149,33 +149,11 @@ def worker_turbine(name):
     return tb, False
 
 
-def _install_cost_memo() -> None:
-    """Make :func:`wtsim.session.simulate` calibrate each distinct diagram once per
-    worker: the per-block costs depend on the generated step (blocks, sizes, rates),
-    which the key holds, not on the case's values."""
-    import wtsim.session as session
-
-    fn = session.block_costs_us
-    if getattr(fn, "_wtsim_worker_memo", False):
-        return
-
-    def block_costs_us(diagram, *a, **kw):
-        key = hashlib.sha256((diagram.source + repr(diagram.dt)).encode()).hexdigest()
-        if key not in _WORKER["costs"]:
-            _WORKER["costs"][key] = fn(diagram, *a, **kw)
-        return dict(_WORKER["costs"][key])
-
-    block_costs_us._wtsim_worker_memo = True
-    session.block_costs_us = block_costs_us
-
-
 def warm_worker() -> int:
     """Import what a case needs (once per worker process); returns the process id."""
     import wtsim.control.discon_library  # noqa: F401 - the DISCON call of external controllers
     import wtsim.model.run  # noqa: F401
     import wtsim.session  # noqa: F401
-
-    _install_cost_memo()
     return os.getpid()
 
 

@@ -6,9 +6,14 @@ the live arrays (the run's state is untouched), ``n`` times each, and subtracts
 the cost of calling an empty compiled function with the same arguments (the
 dispatch overhead, which the fused step does not pay).  Python-side blocks
 (external controllers) are timed by their own call counters during the run.
+
+The costs depend on the generated step (its blocks, sizes and rates, which its source
+holds), not on the case's values, so a process calibrates each distinct step once: a
+campaign worker running many cases of one configuration pays it for the first only.
 """
 from __future__ import annotations
 
+import hashlib
 import time
 
 import numpy as np
@@ -33,8 +38,20 @@ def _time(fn, args, n):
     return (time.perf_counter() - t0) / n
 
 
+#: the calibrations of this process, by generated step
+_MEASURED: dict[str, dict[str, float]] = {}
+
+
 def block_costs_us(diagram, n: int = 2000) -> dict[str, float]:
-    """Microseconds per base step each compiled block costs (its rate included)."""
+    """Microseconds per base step each compiled block costs (its rate included); measured
+    once per process and generated step (see the module docstring)."""
+    key = hashlib.sha256(f"{diagram.source}|{diagram.dt!r}|{n}".encode()).hexdigest()
+    if key not in _MEASURED:
+        _MEASURED[key] = _measure(diagram, n)
+    return dict(_MEASURED[key])
+
+
+def _measure(diagram, n: int) -> dict[str, float]:
     d = diagram
     xs, sig = d.store.x.copy(), d.sig.copy()
     out: dict[str, float] = {}
