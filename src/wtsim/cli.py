@@ -222,7 +222,7 @@ def _execute(run_desc, out: Path, started_s: float, file: Path | None = None, ch
 
 
 _WIND_HELP = ("11.4 | step:8,14@60 | file.wnd | turbulent:MEAN,CLASS[,seed=N][,model=ntm|etm|ewm]"
-              "[,scales=iec_ed3|iec_ed2|report] | file.bts | eog:V[,IB][@T0] | edc+:V[@T0] | ecd-:V[@T0] | "
+              "[,scales=iec_ed3|iec_ed2|report][,reseed=S] | file.bts | eog:V[,IB][@T0] | edc+:V[@T0] | ecd-:V[@T0] | "
               "ews-v+:V[@T0] | ramp:U0,U1@T0,T1")
 
 

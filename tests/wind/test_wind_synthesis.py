@@ -156,3 +156,38 @@ def test_variable_speed_moves_the_1p_peak(model):
     fpk = f[band][np.argmax(s.mean(axis=0)[band])]
     assert fpk == pytest.approx(1.1 * F0, abs=0.01)
     assert abs(fpk - F0) > 0.012
+
+
+def test_reseeded_segments_are_independent_series_joined_without_loss_of_variance(model):
+    """``reseed=``: segment 0 is the plain realisation of its seed away from the joins,
+    later segments are new realisations, and the cross-fade keeps the variance at a join
+    (ensemble over seeds at the join instant against the design variance)."""
+    from wtsim.external.turbulence.synthesis import synthesise_reseeded
+    seg, dt, n = 120.0, 0.02, 6000
+    hs = synthesise_reseeded(model, 3 * seg, dt, 5, m=2, segment_s=seg, fade_s=10.0)
+    assert hs.series.shape == (6, 3 * n) and hs.periodic and hs.period_s == pytest.approx(3 * seg)
+    plain = synthesise_helices(model, seg, dt, 5, m=2).series
+    inner = slice(260, n - 260)                        # outside the 10 s fades
+    assert np.array_equal(hs.series[:, inner], plain[:, inner])
+    assert not np.allclose(hs.series[:, n:2 * n][:, inner], plain[:, inner])
+    assert abs(np.corrcoef(hs.series[0, inner], hs.series[0, n + 260: 2 * n - 260])[0, 1]) < 0.5
+    # no jump at a join: the largest step there is of the size of the steps elsewhere
+    d = np.abs(np.diff(hs.series, axis=1))
+    assert d[:, n - 5: n + 5].max() < 3.0 * d[:, inner].max()
+    # ensemble variance at the join (mid-fade) equals the design variance of one segment
+    at_join = np.array([synthesise_reseeded(model, 2 * seg, dt, s, m=2, segment_s=seg).series[0, n]
+                        for s in range(60)])
+    dv = design_variance(model, seg, dt)
+    assert np.mean(at_join ** 2) == pytest.approx(dv, rel=0.4)
+    away = np.array([synthesise_helices(model, seg, dt, s, m=2).series[0, n // 2] for s in range(60)])
+    assert np.mean(at_join ** 2) / np.mean(away ** 2) == pytest.approx(1.0, rel=0.5)
+
+
+def test_reseed_option_in_the_wind_grammar():
+    from wtsim.errors import ConfigError
+    from wtsim.external.wind_spec import parse_turbulent
+    assert parse_turbulent("turbulent:12,B,reseed=600")["reseed"] == 600.0
+    assert parse_turbulent("turbulent:12,B")["reseed"] is None
+    for bad in ("turbulent:12,B,reseed=5", "turbulent:12,B,reseed=nan", "turbulent:12,B,reseed=1e9"):
+        with pytest.raises(ConfigError, match="reseed"):
+            parse_turbulent(bad)

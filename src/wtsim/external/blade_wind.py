@@ -49,7 +49,8 @@ from wtsim.external.turbulence.periodic import (oblique_delay_parameters, rotor_
 from wtsim.external.turbulence.sampler import blade_turbulence
 from wtsim.external.turbulence.spectra import (BladeEffectiveSpectra, iec_sigma1,
                                                turbulence_scales)
-from wtsim.external.turbulence.synthesis import helix_multiple, synthesise_helices
+from wtsim.external.turbulence.synthesis import (helix_multiple, synthesise_helices,
+                                                 synthesise_reseeded)
 from wtsim.sim.block import Block, Params, Signal
 
 __all__ = ["BladeWindParams", "BladeEffectiveWind", "blade_wind_output", "bench_synthesis",
@@ -241,7 +242,7 @@ class BladeEffectiveWind(Block):
                   radial_exponent: float = 1.0, n_elements: int = 10, n_modes: int = 30,
                   m: int | None = None, f_max_hz: float = 0.2, tower_shadow: bool = True,
                   induction_factor: float = 0.0, event=None, name: str = "wind",
-                  rate: int = 1) -> "BladeEffectiveWind":
+                  rate: int = 1, reseed_s: float | None = None) -> "BladeEffectiveWind":
         """Synthetic blade-effective turbulence (Shinozuka, seeded) on m B helices.
 
         ``turb_class``: IEC category (A+/A/B/C), a turbulence intensity, or None /
@@ -254,7 +255,9 @@ class BladeEffectiveWind(Block):
         multiple (default eq. 5.72 with ``f_max_hz``).  ``tmax``/``dt``: length and
         step of the realisation (its period).  ``event``: a
         :class:`~wtsim.external.turbulence.iec_events.WindEvent` replacing the
-        steady mean-wind table (``yaw_error_rad`` is added to its direction)."""
+        steady mean-wind table (``yaw_error_rad`` is added to its direction).
+        ``reseed_s``: a new seed every ``reseed_s`` seconds (independent segments
+        cross-faded, :func:`~wtsim.external.turbulence.synthesis.synthesise_reseeded`)."""
         g, geo = _geometry_fields(turbine)
         info = {"source": "synthetic", "seed": seed, "mean_m_s": float(mean_m_s)}
         helices = None
@@ -268,7 +271,8 @@ class BladeEffectiveWind(Block):
             model = BladeEffectiveSpectra(sig, mean_m_s, om, g.hub_radius_m, g.rotor_radius_m, sc,
                                           3, n_elements, radial_exponent, n_modes)
             mm = int(m) if m is not None else helix_multiple(om * 30 / math.pi, f_max_hz, 3)
-            hs = synthesise_helices(model, tmax, dt, seed, mm)
+            hs = (synthesise_helices(model, tmax, dt, seed, mm) if reseed_s is None else
+                  synthesise_reseeded(model, tmax, dt, seed, mm, segment_s=reseed_s))
             helices = hs.series
             kw = dict(helix_dt_s=hs.dt_s, helix_omega_rad_s=om, helix_m=mm, helix_periodic=True)
             info.update(sigma_m_s=sig, scales=sc.name, radial_exponent=float(radial_exponent),

@@ -7,9 +7,10 @@ spec                                            wind
 ``step:8,14@60`` / ``step:10,12,14@50,100``     steps (0.1 s ramps)
 ``FILE.wnd``                                    InflowWind uniform wind file
 ``turbulent:MEAN,CLASS[,seed=N][,model=M]``     blade-effective rotationally sampled
-  ``[,scales=S]``                               turbulence (report 5.1); CLASS A+/A/B/C or
+  ``[,scales=S][,reseed=T]``                    turbulence (report 5.1); CLASS A+/A/B/C or
                                                 an intensity; M ntm (default) / etm / ewm;
-                                                S iec_ed3 (default) / iec_ed2 / report
+                                                S iec_ed3 (default) / iec_ed2 / report;
+                                                T: a new seed every T s (e.g. 600)
 ``FILE.bts``                                    TurbSim full field, sampled on the rotor
 ``eog:V[,CLASS][@T0]``                          IEC extreme operating gust
 ``edc+:V[,CLASS][@T0]`` (``edc-``)              IEC extreme direction change
@@ -44,21 +45,25 @@ def parse_turbulent(spec: str) -> dict:
     body = spec.split(":", 1)[1]
     parts = [p.strip() for p in body.split(",") if p.strip()]
     if len(parts) < 2:
-        raise _bad(spec, "expected turbulent:MEAN,CLASS[,seed=N][,model=ntm|etm|ewm][,scales=...]")
-    out = {"mean": float(parts[0]), "class": parts[1], "seed": 1, "model": "ntm", "scales": "iec_ed3"}
+        raise _bad(spec, "expected turbulent:MEAN,CLASS[,seed=N][,model=ntm|etm|ewm][,scales=...]"
+                   "[,reseed=SECONDS]")
+    out = {"mean": float(parts[0]), "class": parts[1], "seed": 1, "model": "ntm", "scales": "iec_ed3",
+           "reseed": None}
     for p in parts[2:]:
         if "=" not in p:
             raise _bad(spec, f"option {p!r} is not KEY=VALUE")
         k, v = p.split("=", 1)
-        if k not in ("seed", "model", "scales"):
-            raise _bad(spec, f"unknown option {k!r} (seed, model, scales)")
-        out[k] = int(v) if k == "seed" else v.lower()
+        if k not in ("seed", "model", "scales", "reseed"):
+            raise _bad(spec, f"unknown option {k!r} (seed, model, scales, reseed)")
+        out[k] = int(v) if k == "seed" else float(v) if k == "reseed" else v.lower()
     if out["model"] not in ("ntm", "etm", "ewm"):
         raise _bad(spec, f"model must be ntm, etm or ewm, got {out['model']!r}")
     if out["scales"] not in ("iec_ed3", "iec_ed2", "report"):
         raise _bad(spec, f"scales must be iec_ed3, iec_ed2 or report, got {out['scales']!r}")
     if not 0 < out["mean"] <= 70:
         raise _bad(spec, "mean wind must lie in 0..70 m/s")
+    if out["reseed"] is not None and not 60.0 <= out["reseed"] <= 86400.0:
+        raise _bad(spec, "reseed (seconds between new seeds) must lie in 60..86400")
     return out
 
 
@@ -121,7 +126,8 @@ def make_wind_block(turbine, spec: str, tmax: float, seed: int = 0, shear_exp: f
             blk = BladeEffectiveWind.from_spec(
                 turbine, o["mean"], o["class"], seed=o["seed"] + 1000 * seed, tmax=horizon, dt=dt,
                 shear_exp=0.2 if shear_exp is None else shear_exp, yaw_error_rad=yaw,
-                scales=o["scales"], turbulence_model=o["model"].upper(), rotor_speed=rotor_speed)
+                scales=o["scales"], turbulence_model=o["model"].upper(), rotor_speed=rotor_speed,
+                reseed_s=o["reseed"])
             return blk, o["mean"]
         if low.endswith(".bts"):
             if not Path(s).is_file():

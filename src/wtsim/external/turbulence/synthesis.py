@@ -30,6 +30,11 @@ helices.
 
 m from eq. 5.72: m B >= 12 pi f_max / Omega = 360 f_max / N_rpm.
 
+Long runs (a soak, a day of operation) are re-seeded every 10 minutes as IEC
+practice treats wind in 10-minute series: :func:`synthesise_reseeded` joins
+independent segment realisations with a variance-preserving cross-fade (not in
+the report, which realises one record per run).
+
 References: Shinozuka & Deodatis (1991), "Simulation of stochastic processes by
 spectral representation", Appl. Mech. Rev. 44(4); Shinozuka & Jan (1972); Veers
 (1988) SAND88-0152; report section 5.1.1.
@@ -44,7 +49,7 @@ import numpy as np
 from wtsim.external.turbulence.spectra import BladeEffectiveSpectra
 
 __all__ = ["HelixSet", "helix_multiple", "cholesky_factors", "synthesise_helices",
-           "realisation_frequencies", "design_variance",
+           "realisation_frequencies", "design_variance", "synthesise_reseeded",
            "time_shifted_series", "azimuth_time_shift"]
 
 
@@ -128,6 +133,18 @@ def design_variance(model: BladeEffectiveSpectra, duration_s: float, dt_s: float
     return float(np.sum(s) * df)
 
 
+def _phase_realisation(h: np.ndarray, rng, N: int, df: float) -> np.ndarray:
+    """One realisation (n, N) from the Cholesky factors ``h`` (nf, n, n) and random
+    phases drawn from ``rng`` (eqs. 5.48-5.51)."""
+    nf, n_h = h.shape[0], h.shape[1]
+    phases = rng.uniform(0.0, 2.0 * np.pi, size=(n_h, nf))    # eq. 5.48
+    e = np.exp(1j * phases).T                     # (nf, n)
+    amp = np.einsum("kij,kj->ik", h, e) * math.sqrt(2.0 * df)    # (n, nf)
+    X = np.zeros((n_h, N // 2 + 1), dtype=complex)
+    X[:, 1: nf + 1] = amp * (N / 2.0)
+    return np.fft.irfft(X, n=N, axis=1)
+
+
 def synthesise_helices(model: BladeEffectiveSpectra, duration_s: float, dt_s: float,
                        seed: int | None, m: int = 1) -> HelixSet:
     """Realise m B helix series covering ``duration_s`` at step ``dt_s`` (eqs.
@@ -135,16 +152,50 @@ def synthesise_helices(model: BladeEffectiveSpectra, duration_s: float, dt_s: fl
     period equals the duration, so the mean over the run is exactly zero."""
     n_h = int(m) * model.n_blades
     N, f, df = realisation_frequencies(duration_s, dt_s)
-    k = np.arange(1, f.size + 1)
-    s = model.matrix(f, n_h)                      # (nf, n, n) one-sided
-    h = cholesky_factors(s)
-    rng = np.random.default_rng(seed)
-    phases = rng.uniform(0.0, 2.0 * np.pi, size=(n_h, k.size))   # eq. 5.48
-    e = np.exp(1j * phases).T                     # (nf, n)
-    amp = np.einsum("kij,kj->ik", h, e) * math.sqrt(2.0 * df)    # (n, nf)
-    X = np.zeros((n_h, N // 2 + 1), dtype=complex)
-    X[:, 1: k.size + 1] = amp * (N / 2.0)
-    series = np.fft.irfft(X, n=N, axis=1)
+    h = cholesky_factors(model.matrix(f, n_h))   # (nf, n, n) one-sided
+    series = _phase_realisation(h, np.random.default_rng(seed), N, df)
+    return HelixSet(np.ascontiguousarray(series), float(dt_s), model.rotor_speed_rad_s,
+                    model.n_blades, int(m), True, seed)
+
+
+def synthesise_reseeded(model: BladeEffectiveSpectra, duration_s: float, dt_s: float,
+                        seed: int | None, m: int = 1, segment_s: float = 600.0,
+                        fade_s: float = 10.0) -> HelixSet:
+    """Helix series re-seeded every ``segment_s``: K = ceil(duration / segment)
+    independent realisations of one segment each (segment 0 with ``seed``, segment
+    k with the seed sequence (seed, k)), joined end to end, as a long run of
+    IEC 10-minute series is.
+
+    Each realisation is periodic with the segment length, so at a join both are
+    defined across it; over ``fade_s`` centred on the join the series is
+    cos(theta) u_k + sin(theta) u_k+1 with theta from 0 to pi/2.  The two are
+    independent with the same cross-spectra, so the blend keeps every variance and
+    cross-covariance of the helices (cos^2 + sin^2 = 1); the join from the last
+    segment back to the first is blended the same way, so the whole record is
+    periodic with period K x segment.  One Cholesky factorisation serves all
+    segments (they share the spectra)."""
+    if not segment_s > 0 or not fade_s >= 0:
+        raise ValueError("the re-seeding segment must be > 0 s and its fade >= 0 s")
+    n_h = int(m) * model.n_blades
+    N, f, df = realisation_frequencies(segment_s, dt_s)
+    k_seg = max(1, int(math.ceil(duration_s / (N * dt_s) - 1e-9)))
+    if k_seg == 1:
+        return synthesise_helices(model, segment_s, dt_s, seed, m)
+    h = cholesky_factors(model.matrix(f, n_h))
+    segs = [_phase_realisation(h, np.random.default_rng(seed if k == 0 else [seed or 0, k]), N, df)
+            for k in range(k_seg)]
+    series = np.concatenate(segs, axis=1)
+    nb = min(int(round(0.5 * fade_s / dt_s)), N // 2)     # samples each side of a join
+    if nb > 0:
+        j = np.arange(-nb, nb)
+        theta = 0.5 * np.pi * (j + nb + 0.5) / (2 * nb)        # 0 -> pi/2 across the fade
+        c, s = np.cos(theta), np.sin(theta)
+        for k in range(k_seg):
+            a, b = segs[k], segs[(k + 1) % k_seg]
+            idx = (j % N)                     # positions in either (periodic) segment
+            blend = c * a[:, idx] + s * b[:, idx]
+            cols = ((k + 1) * N + j) % (k_seg * N)
+            series[:, cols] = blend
     return HelixSet(np.ascontiguousarray(series), float(dt_s), model.rotor_speed_rad_s,
                     model.n_blades, int(m), True, seed)
 
