@@ -269,7 +269,8 @@ def run(
                                            "networks in the plant [default: no]"),
     ambient: Optional[float] = typer.Option(None, help="ambient temperature [degC; default 10] (with --devices)"),
     checkpoint_every: Optional[float] = typer.Option(None, help="write a checkpoint every this many simulated "
-                                                     "seconds to OUT/checkpoint (builtin or rosco controller)"),
+                                                     "seconds to OUT/checkpoint (builtin, rosco or an FMU that can save its "
+                                                     "state)"),
     resume: Optional[Path] = typer.Option(None, help="continue the run killed in this output folder from its "
                                           "last checkpoint, appending to its outputs"),
     ui: Optional[str] = typer.Option(None, "--ui", help="serve the live operator view at HOST:PORT (bare --ui: "
@@ -287,12 +288,20 @@ def run(
         if scenario is not None or from_ is not None:
             _fail(f"--resume: run: expected the run of the checkpoint alone; got also "
                   f"{scenario if scenario is not None else from_}", 2)
+        if out != Path("runs/latest") and Path(out).absolute() != Path(resume).absolute():
+            _fail(f"--out: expected no --out with --resume (the resumed run appends to its own folder); "
+                  f"got {str(out)!r}", 2)
+        if ui is not None:
+            _fail(f"--ui: expected no live view with --resume (its commands are not in the checkpoint); got {ui!r}", 2)
         try:
             run_desc, ck = resume_run(resume, options, checkpoint_every)
         except ConfigError as e:
             _fail(str(e), 2)
         _execute(run_desc, resume, started_s, checkpoint=ck)
         return
+    if checkpoint_every is not None and ui is not None:
+        _fail(f"--checkpoint-every: expected a run without --ui (the live view's commands are not in the "
+              f"checkpoint); got --ui {ui}", 2)
     try:
         run_desc = _build_run(options, scenario if scenario is not None else from_)
         ck = None if checkpoint_every is None else Checkpointing.new(out, checkpoint_every, run_desc)
@@ -656,8 +665,16 @@ def test_(
         _fail("--suite: give scenario files or --suite, not both", 2)
     if workers is not None and not 1 <= workers <= 64:
         _fail(f"--workers: expected a whole number from 1 to 64; got {workers}", 2)
+    if controller is not None:
+        from wtsim.model.run import Run
+        try:
+            Run._controller(controller)
+        except ValueError as e:
+            _fail(f"--controller: {e}" + ("" if "; got " in str(e) else f"; got {controller!r}"), 2)
     if junit is not None:
         _out_file("--junit", junit)
+    if not list_:
+        _out_dir("--out", out)
     try:
         if suite is not None:
             from wtsim.campaign.commissioning import commissioning_cases, write_suite

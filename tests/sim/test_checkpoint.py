@@ -126,6 +126,10 @@ def test_resume_of_a_changed_run_and_bad_cadence_are_one_line_and_exit_2(tmp_pat
         assert r.exit_code == 2 and r.output.count("\n") == 1 and "--checkpoint-every" in r.output
     r = CliRunner().invoke(app, ["run", "--controller", "udp://127.0.0.1:50999", "--checkpoint-every", "5",
                                  "--out", str(tmp_path / "y")])
+    assert r.exit_code == 2 and r.output.count("\n") == 1 and "a UDP controller keeps its state in its own " \
+        "process" in r.output
+    r = CliRunner().invoke(app, ["run", "--controller", f"{tmp_path / 'lib.so'}:{tmp_path / 'DISCON.IN'}",
+                                 "--checkpoint-every", "5", "--out", str(tmp_path / "z")])
     assert r.exit_code == 2 and "expected --controller builtin or rosco" in r.output
 
 

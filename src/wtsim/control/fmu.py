@@ -460,8 +460,50 @@ class FmuController:
             if self._unzip is not None:
                 shutil.rmtree(self._unzip, ignore_errors=True)
 
+    # ------------------------------------------------------------------ checkpoint
+    def save_state(self) -> bytes:
+        """The FMU's state, serialized (FMI 2 ``fmi2GetFMUstate`` + ``fmi2SerializeFMUstate``,
+        FMI 3 ``fmi3GetFMUState`` + ``fmi3SerializeFMUState``), for a checkpoint
+        (:mod:`wtsim.io.checkpoint`); the FMU must declare the capability (:func:`fmu_can_save_state`)."""
+        v2, c = self.version == "2", self._comp
+        state = ctypes.c_void_p()
+        self._call("fmi2GetFMUstate" if v2 else "fmi3GetFMUState", c, ctypes.byref(state))
+        try:
+            size = ctypes.c_size_t()
+            self._call("fmi2SerializedFMUstateSize" if v2 else "fmi3SerializedFMUStateSize", c, state,
+                       ctypes.byref(size))
+            buf = ctypes.create_string_buffer(size.value)
+            self._call("fmi2SerializeFMUstate" if v2 else "fmi3SerializeFMUState", c, state,
+                       buf if v2 else ctypes.cast(buf, ctypes.POINTER(ctypes.c_uint8)), size)
+            return buf.raw
+        finally:
+            self._call("fmi2FreeFMUstate" if v2 else "fmi3FreeFMUState", c, ctypes.byref(state))
+
+    def restore_state(self, data: bytes) -> None:
+        """Set the FMU's state from :meth:`save_state`'s bytes (deserialize, set, free)."""
+        v2, c = self.version == "2", self._comp
+        buf = ctypes.create_string_buffer(bytes(data), size=len(data))
+        state = ctypes.c_void_p()
+        if v2:
+            self._call("fmi2DeSerializeFMUstate", c, buf, len(data), ctypes.byref(state))
+        else:
+            self._call("fmi3DeserializeFMUState", c, ctypes.cast(buf, ctypes.POINTER(ctypes.c_uint8)), len(data),
+                       ctypes.byref(state))
+        try:
+            self._call("fmi2SetFMUstate" if v2 else "fmi3SetFMUState", c, state)
+        finally:
+            self._call("fmi2FreeFMUstate" if v2 else "fmi3FreeFMUState", c, ctypes.byref(state))
+
     def __repr__(self) -> str:
         return f"FmuController({str(self.path)!r}, h={self.h}, calls={self.call_count})"
+
+
+def fmu_can_save_state(md) -> bool:
+    """Whether the FMU declares that its state can be got, set and serialized (FMI 2
+    ``canGetAndSetFMUstate`` and ``canSerializeFMUstate``, FMI 3 ``canGetAndSetFMUState`` and
+    ``canSerializeFMUState``): what a checkpoint (``--checkpoint-every``) of it needs."""
+    cs = md.coSimulation
+    return bool(cs is not None and cs.canGetAndSetFMUstate and cs.canSerializeFMUstate)
 
 
 def read_fmu(path: str | Path):

@@ -37,9 +37,23 @@ at any instant (SIGKILL) leaves its last complete checkpoint.  It holds
 ``--resume DIR`` rebuilds the run of the checkpoint (any run option given must leave it
 unchanged), restores the state, cuts ``wtsim.out`` back to the checkpoint's position and
 appends: the joined file of a built-in-controller run is byte for byte the uninterrupted
-run's.  A network controller (UDP bridge) keeps its state in another process and a
-DISCON library other than ROSCO names its restart file its own way: checkpoints take the
-built-in controller or ROSCO.  A Modbus client's register writes are not saved.
+run's.  The checkpoint is checked whole (its entries' kinds and sizes, its step inside the
+run, the plant's layout, the controller's state) before the outputs are touched: a
+truncated, damaged or foreign file is one line and exit code 2, the killed run's files
+left as they were.
+
+An FMU controller (:mod:`wtsim.control.fmu`) that declares it can get, set and serialize
+its state (FMI 2.0 ``canGetAndSetFMUstate`` and ``canSerializeFMUstate``, FMI 3.0
+``canGetAndSetFMUState`` and ``canSerializeFMUState``; FMI 2.0 standard section 2.1.8, FMI
+3.0 section 2.2.7) has that state, as the bytes of ``fmi2SerializeFMUstate`` /
+``fmi3SerializeFMUState``, in the checkpoint: taken before the checkpoint step's controller
+sample (after the FMU's last ``doStep``), deserialized and set on resume before the run's
+outputs are opened, so the resumed run steps it on from where it was: the joined
+``wtsim.out`` is the uninterrupted run's.  An FMU that does not declare both is refused at
+the start.  A network controller (UDP bridge) keeps its state in another process (the
+bridge's protocol has no save or restore) and a DISCON library other than ROSCO names its
+restart file its own way: both are refused too.  A Modbus client's register writes are not
+saved.
 """
 from __future__ import annotations
 
@@ -127,12 +141,60 @@ def read_checkpoint_meta(path: Path) -> tuple[dict, dict]:
         with np.load(path, allow_pickle=False) as z:
             arrays = {k: z[k] for k in z.files}
         meta = json.loads(str(arrays.pop("meta")))
-        if meta.get("format") != FORMAT:
-            raise ValueError(f"format {meta.get('format')!r}")
-    except (OSError, ValueError, KeyError, TypeError) as e:
+        if not isinstance(meta, dict) or meta.get("format") != FORMAT:
+            raise ValueError(f"format {meta.get('format') if isinstance(meta, dict) else meta!r}")
+        _validate(meta, arrays)
+    except Exception as e:  # noqa: BLE001 - a truncated, corrupted or foreign file (zip, zlib, EOF, JSON)
+        first = (str(e).strip().splitlines() or [""])[0][:200]
         raise ConfigError("--resume", "checkpoint", f"expected a wtsim checkpoint (format {FORMAT}); got "
-                          f"{path} ({type(e).__name__}: {e})") from None
+                          f"{path} ({type(e).__name__}: {first})") from None
     return meta, arrays
+
+
+def _validate(meta: dict, arrays: dict) -> None:
+    """A checkpoint's entries are of the kinds and sizes :meth:`Checkpointing._take` writes
+    (a damaged file is refused before anything of the run is touched); ValueError if not."""
+    def whole(key, lo):
+        v = meta.get(key)
+        if not (isinstance(v, int) and not isinstance(v, bool) and v >= lo):
+            raise ValueError(f"{key} = {v!r}, expected a whole number >= {lo}")
+        return v
+
+    def number(d, key, positive):
+        v = d.get(key)
+        if not (isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+                and (v > 0 if positive else v >= 0)):
+            raise ValueError(f"{key} = {v!r}, expected a finite number {'> 0' if positive else '>= 0'}")
+
+    for key, lo in (("k", 1), ("rows", 0), ("out_position", 0), ("out_rows", 0), ("written", 1)):
+        whole(key, lo)
+    number(meta, "t", False)
+    number(meta, "every_s", True)
+    if not isinstance(meta.get("run"), dict) or not isinstance(meta.get("run_digest"), str):
+        raise ValueError("no run description")
+    lay = meta.get("layout")
+    if not isinstance(lay, dict):
+        raise ValueError("no plant layout")
+    for key in ("store", "signals", "scratch", "controller_rate"):
+        v = lay.get(key)
+        if not (isinstance(v, int) and not isinstance(v, bool) and v >= 0):
+            raise ValueError(f"layout {key} = {v!r}")
+    number(lay, "dt", True)
+    sizes = {"x": (lay["store"], np.float64), "sig": (lay["signals"], np.float64),
+             "scratch": (lay["scratch"], np.float64), "rng_keys": (624, np.uint32), "rng_int": (2, np.int64),
+             "rng_gauss": (1, np.float64)}
+    if "discon" in meta:
+        if not isinstance(meta["discon"], dict) or not {"messages", "log_channels", "started"} <= set(meta["discon"]):
+            raise ValueError("the DISCON host state incomplete")
+        sizes |= {k: (None, None) for k in ("swap", "hv", "last_meas", "stats", "rosco")}
+    if "fmu" in meta:
+        sizes["fmu_state"] = (None, np.uint8)
+    for name, (size, dtype) in sizes.items():
+        a = arrays.get(name)
+        if a is None or a.ndim != 1 or (size is not None and a.size != size) or (dtype is not None and
+                                                                               a.dtype != dtype):
+            raise ValueError(f"array {name} missing or of another size or kind"
+                             + ("" if a is None else f" ({a.dtype}[{a.size}])"))
 
 
 def _flat(d, prefix=""):
@@ -160,6 +222,7 @@ class Checkpointing:
         self.last_at_s = None if self.meta is None else float(self.meta["t"])
         self.write_s = 0.0
         self._dc = None               # the DisconController (ROSCO), if any
+        self._fmu = None              # the FmuController, if any (its FMI state saved and restored)
         self._pending = None          # a checkpoint waiting for ROSCO's file (the step after its -8 call)
         self._post_k = None
         self._restored_k = None       # the step the run resumed at
@@ -187,9 +250,14 @@ class Checkpointing:
     def check(self, diagram, plant, run) -> None:
         """Before anything is written: the plant is the checkpoint's; ROSCO can name its file."""
         from wtsim.control.discon import DisconController
+        from wtsim.control.fmu import FmuController
         ctrl = getattr(plant.controller, "controller", None)
         self._dc = ctrl if isinstance(ctrl, DisconController) else None
+        self._fmu = ctrl if isinstance(ctrl, FmuController) else None
         self.dt = float(diagram.dt)
+        if self.every_s < self.dt:
+            raise ConfigError("--checkpoint-every", None, f"expected at least the base step {self.dt:g} s "
+                              f"(simulated seconds between checkpoints); got {self.every_s!r}")
         self.rate = int(plant.controller.rate)
         steps = max(1, int(round(self.every_s / self.dt)))
         self.every = max(1, int(round(steps / self.rate))) * self.rate      # at controller samples
@@ -210,6 +278,7 @@ class Checkpointing:
             if self.meta["layout"] != layout:
                 raise ConfigError("--resume", "checkpoint", f"expected a checkpoint of this plant ({layout}); "
                                   f"got one of {self.meta['layout']} (written by another wtsim?)")
+            self._check_resumed()
         else:
             from wtsim.model.run import write_run_yaml
             self.dir.mkdir(parents=True, exist_ok=True)
@@ -217,6 +286,35 @@ class Checkpointing:
             write_run_yaml(run, self.dir / "run.yaml")
         for stale in self.dir.glob(".checkpoint.*.tmp"):
             stale.unlink(missing_ok=True)
+
+    def _check_resumed(self) -> None:
+        """The checkpoint's step inside this run, its controller state of this controller (the
+        FMU's restored here, before any output is touched)."""
+        m, a = self.meta, self.arrays
+        if not (0 < int(m["k"]) < self.n_total and math.isclose(float(m["t"]), int(m["k"]) * self.dt,
+                                                                  rel_tol=1e-9, abs_tol=1e-9)):
+            raise ConfigError("--resume", "checkpoint", f"expected a checkpoint inside the run (step 1.."
+                              f"{self.n_total - 1} at {self.dt:g} s); got step {m['k']} at t = {m['t']!r} s")
+        if not int(m["rows"]) == int(m["out_rows"]) <= int(m["k"]) + 1:
+            raise ConfigError("--resume", "checkpoint", f"expected as many recorded rows as output rows, at most "
+                              f"one a step ({int(m['k']) + 1}); got {m['rows']} and {m['out_rows']}")
+        if self._dc is not None:
+            hs = self._dc.host_state()
+            bad = [k for k in ("swap", "hv", "last_meas", "stats")
+                   if "discon" not in m or a[k].shape != hs[k].shape]
+            if bad:
+                raise ConfigError("--resume", "checkpoint", f"expected the DISCON host state of this controller "
+                                  f"({self._dc.library.path.name}); got {', '.join(bad)} missing or of another size")
+        if self._fmu is not None:
+            if "fmu" not in m or "fmu_state" not in a:
+                raise ConfigError("--resume", "checkpoint", f"expected the state of {self._fmu.label}; got a "
+                                  "checkpoint without one")
+            try:
+                self._fmu.restore_state(a["fmu_state"].tobytes())
+            except ControllerError as e:
+                raise ConfigError("--resume", "checkpoint", f"expected an FMU state that {self._fmu.path.name} "
+                                  f"restores; got {e}") from None
+            self._fmu.call_count = int(m["fmu"].get("call_count", 0))
 
     def rows(self, directory, n_cols: int, max_rows: int) -> PersistentRows:
         """The recorder's rows store (in place of a scratch :class:`DiskRows`)."""
@@ -310,6 +408,9 @@ class Checkpointing:
                   "rng_keys": np.asarray(state[1], dtype=np.uint32),
                   "rng_int": np.array([state[2], state[3]], dtype=np.int64),
                   "rng_gauss": np.array([state[4]], dtype=np.float64)}
+        if self._fmu is not None:            # the FMU's state after its last step: the next one starts from it
+            arrays["fmu_state"] = np.frombuffer(self._fmu.save_state(), dtype=np.uint8)
+            meta["fmu"] = {"call_count": int(self._fmu.call_count)}
         if self._dc is None:
             self._write(meta, arrays)
         else:
@@ -379,10 +480,26 @@ def check_every(every_s, run) -> None:
     if not (isinstance(every_s, (int, float)) and math.isfinite(every_s) and every_s > 0):
         raise ConfigError("--checkpoint-every", None, f"expected a finite number of simulated seconds > 0; "
                           f"got {every_s!r}")
-    if run.controller not in ("builtin", "rosco"):
+    if not every_s < run.duration_s:
+        raise ConfigError("--checkpoint-every", None, f"expected fewer simulated seconds than the run's "
+                          f"{run.duration_s:g} s (--tmax), else no checkpoint is written; got {every_s!r}")
+    c = run.controller
+    if c.startswith("udp://"):
+        raise ConfigError("--checkpoint-every", "controller", "expected a controller whose state can be saved "
+                          "(builtin, rosco, an FMU that can save its state): a UDP controller keeps its state in "
+                          f"its own process; got {c!r}")
+    if c.endswith(".fmu"):
+        from wtsim.control.fmu import fmu_can_save_state, read_fmu
+        md = read_fmu(c)
+        if not fmu_can_save_state(md):
+            s3 = "S" if md.fmiVersion.startswith("3") else "s"
+            raise ConfigError("--checkpoint-every", "controller", f"the FMU cannot save its state: expected an "
+                              f"FMU declaring canGetAndSetFMU{s3}tate and canSerializeFMU{s3}tate; got {c!r}")
+        return
+    if c not in ("builtin", "rosco"):
         raise ConfigError("--checkpoint-every", "controller", "expected --controller builtin or rosco (their "
-                          "state can be saved: ROSCO's through the Bladed -8/-9 calls); got "
-                          f"{run.controller!r}")
+                          "state can be saved: ROSCO's through the Bladed -8/-9 calls) or an FMU that can save "
+                          f"its state; got {c!r}")
 
 
 def resume_run(folder: Path, options: dict, every_s: float | None = None):
@@ -400,9 +517,12 @@ def resume_run(folder: Path, options: dict, every_s: float | None = None):
     if run.digest() != meta["run_digest"]:
         was, now = _flat(meta["run"]), _flat(run.record())
         changed = sorted(k for k in set(was) | set(now) if was.get(k) != now.get(k))
+        if not changed:
+            raise ConfigError("--resume", "checkpoint", f"expected a checkpoint whose run description has its "
+                              f"digest {meta['run_digest']}; got one of digest {run.digest()} (a damaged file?)")
         raise ConfigError("--resume", "run", f"expected the checkpointed run unchanged (digest "
                           f"{meta['run_digest']}; give --resume without run options); got "
-                          f"{', '.join(changed) or 'another run'} changed (digest {run.digest()})")
+                          f"{', '.join(changed)} changed (digest {run.digest()})")
     rows = folder / CHECKPOINT_DIR / ROWS_FILE
     n_cols = None
     try:
