@@ -129,3 +129,49 @@ def test_plc_switches_yaw_brake_pump_off_and_pressure_falls(nrel5mw, tmp_path):
     assert np.all(np.diff(p[late]) <= 1e-9)                          # the pump stays off: pressure falls
     assert p[-1] < p_first / 1e5 - 3.0
     assert p[-1] < 140.0 or p[late].min() < p[late].max() - 3.0
+
+
+def test_server_runs_in_its_own_process_and_goes_with_a_killed_simulator(tmp_path):
+    """The server answers from its own process (registers shared through memory, written
+    and read back across the two processes), and when the simulator is killed (SIGKILL) its
+    server process ends and removes the shared file: nothing is left listening."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from pymodbus.client import ModbusTcpClient
+
+    port = _free_port()
+    code = ("import sys, time\n"
+            "from wtsim.control.modbus import ModbusServer\n"
+            f"s = ModbusServer('127.0.0.1', {port}, n_inputs=4)\n"
+            "s.set_inputs([11, 22, 33, 44])\n"
+            "print(s._proc.pid, s._regs.path, flush=True)\n"
+            "while s.holding(0)[0] != 7: time.sleep(0.01)\n"
+            "print('seen', s.coils(0, 3), flush=True)\n"
+            "time.sleep(600)\n")
+    sim = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    try:
+        pid, shm = sim.stdout.readline().split()
+        assert int(pid) != sim.pid
+        c = ModbusTcpClient("127.0.0.1", port=port, timeout=5)
+        assert c.connect()
+        assert c.read_input_registers(0, count=4, device_id=1).registers == [11, 22, 33, 44]
+        assert not c.write_coils(1, [True, True], device_id=1).isError()
+        assert not c.write_register(0, 7, device_id=1).isError()
+        assert sim.stdout.readline().strip() == "seen [False, True, True]"
+        c.close()
+        os.kill(sim.pid, signal.SIGKILL)
+        sim.wait(10)
+        deadline = time.monotonic() + 10
+        while time.monotonic() < deadline and (Path(f"/proc/{pid}").exists() or Path(shm).exists()):
+            time.sleep(0.05)
+        assert not Path(shm).exists()
+        assert not Path(f"/proc/{pid}").exists() or "zombie" in Path(f"/proc/{pid}/status").read_text()
+        with socket.socket() as s:
+            assert s.connect_ex(("127.0.0.1", port)) != 0          # nothing listens any more
+    finally:
+        if sim.poll() is None:
+            sim.kill()

@@ -279,7 +279,7 @@ def test_modbus_server_keeps_serving_under_fuzzed_frames(modbus, frames):
                 pass                      # no answer, or the server closed the connection: both fine
     assert _read_inputs(modbus.port) == list(range(100, 108))
     assert modbus.holding(0, 16) == holding and modbus.coils(0, 64) == coils
-    assert modbus._thread.is_alive()
+    assert modbus.alive
 
 
 def test_modbus_flood_from_several_clients_keeps_valid_reads(modbus):

@@ -19,14 +19,15 @@ The simulated turbine is a Modbus TCP server (device id 1).  It serves:
   (pressures, flows, temperatures, motor currents) follow the controller
   measurements in the input registers.
 
-The registers are refreshed at the bridge's interval (default 0.05 s, 20 Hz).
+The server runs in a process of its own (:mod:`wtsim.control.modbus_server`), the
+registers shared with the simulation through memory, so that the network side never
+holds the stepping process's interpreter lock.  The registers are refreshed at the
+bridge's interval (default 0.05 s, 20 Hz).
 That is the usual 10–50 Hz of a PLC's fieldbus cycle.  Writes are read back at
 the same instants.  The server binds to 127.0.0.1 unless binding elsewhere is
 explicitly allowed.
 """
 from __future__ import annotations
-
-import threading
 
 import numpy as np
 from numba import njit
@@ -120,95 +121,55 @@ def parse_address(spec: str, allow_remote: bool = False) -> tuple[str, int]:
 
 
 class ModbusServer:
-    """pymodbus TCP server in a background thread.
+    """pymodbus TCP server in a process of its own (:mod:`wtsim.control.modbus_server`).
 
-    The registers live in pymodbus' simulated device (``SimDevice`` with four
-    distinct blocks).  Its access hook copies the latest measurements into the
-    input registers on every read and mirrors every write to holding registers
-    and coils, under a lock, so the simulation thread never blocks the server.
+    The registers live in a small shared file both processes map: the simulation writes
+    the input registers (under a sequence counter) and reads the holding registers and
+    coils, the server process answers the clients from them.  Neither side ever waits for
+    the other, and the server's work (frames, sockets, its event loop) never takes the
+    stepping process's interpreter lock: a client polling hard or a flood of broken frames
+    does not delay the simulation's steps.
     """
 
     def __init__(self, host: str, port: int, n_coils: int = 64, n_holding: int = 16,
                  n_inputs: int = N_MEAS) -> None:
+        from wtsim.control.modbus_server import SharedRegisters, start
         self.host, self.port = host, port
-        self._lock = threading.Lock()
-        self._inputs = [0] * n_inputs
-        self._holding = [0] * n_holding
-        self._coils = [False] * n_coils
         self._n_coils, self._n_holding = n_coils, n_holding
-        import asyncio                   # the server's alone: every plant has the operator panel
-        self._loop = asyncio.new_event_loop()
-        self._started = threading.Event()
-        self._error: BaseException | None = None
-        self.server = None
-        self._thread = threading.Thread(target=self._serve, daemon=True, name="wtsim-modbus")
-        self._thread.start()
-        if not self._started.wait(10.0) or self._error is not None:
-            raise ControllerError(f"cannot start the Modbus server on {host}:{port}: {self._error}")
+        self._proc = None
+        self._regs = SharedRegisters.create(n_inputs, n_holding, n_coils)
+        self._proc, why = start(self._regs, host, port)
+        if why is not None:
+            self.close()
+            raise ControllerError(f"cannot start the Modbus server on {host}:{port}: {why}")
 
-    async def _action(self, function_code, start_address, address, count, current_registers, set_values):
-        with self._lock:
-            if function_code == 4:
-                current_registers[: len(self._inputs)] = self._inputs
-            elif function_code in (6, 16) and set_values is not None:
-                for i, v in enumerate(set_values):
-                    if 0 <= address + i < self._n_holding:
-                        self._holding[address + i] = int(v)
-            elif function_code in (5, 15) and set_values is not None:
-                for i, v in enumerate(set_values):
-                    if 0 <= address + i < self._n_coils:
-                        self._coils[address + i] = bool(v)
-        return None
-
-    def _device(self):
-        from pymodbus.simulator.simdata import DataType, SimData
-        from pymodbus.simulator.simdevice import SimDevice
-
-        return SimDevice(id=1, action=self._action, simdata=(
-            [SimData(0, count=self._n_coils, values=False, datatype=DataType.BITS)],
-            [SimData(0, count=8, values=False, datatype=DataType.BITS)],
-            [SimData(0, count=self._n_holding, values=0, datatype=DataType.REGISTERS)],
-            [SimData(0, count=len(self._inputs), values=0, datatype=DataType.REGISTERS)]))
-
-    def _serve(self) -> None:
-        import asyncio
-        asyncio.set_event_loop(self._loop)
-        self._loop.run_until_complete(self._main())
-
-    async def _main(self) -> None:
-        from pymodbus.server import ModbusTcpServer
-
-        try:
-            self.server = ModbusTcpServer(self._device(), address=(self.host, self.port))
-            await self.server.listen()
-        except BaseException as e:  # noqa: BLE001 - reported to the constructor
-            self._error = e
-            self._started.set()
-            return
-        self._started.set()
-        await self.server.serving
+    @property
+    def alive(self) -> bool:
+        """Whether the server's process is running."""
+        return self._proc is not None and self._proc.poll() is None
 
     def set_inputs(self, regs: list[int]) -> None:
-        with self._lock:
-            self._inputs = list(regs)
+        self._regs.write_inputs(regs)
 
     def holding(self, address: int, count: int = 1) -> list[int]:
-        with self._lock:
-            return self._holding[address:address + count]
+        return self._regs.holding[address:address + count].tolist()
 
     def coils(self, address: int, count: int) -> list[bool]:
-        with self._lock:
-            return self._coils[address:address + count]
+        return [bool(v) for v in self._regs.coils[address:address + count]]
 
     def close(self) -> None:
-        if self.server is not None and self._loop.is_running():
-            import asyncio
-            fut = asyncio.run_coroutine_threadsafe(self.server.shutdown(), self._loop)
+        if self._regs is None:
+            return
+        import subprocess
+        self._regs.stop()
+        if self._proc is not None:
             try:
-                fut.result(5.0)
-            except Exception:  # noqa: BLE001 - best effort at shutdown
-                pass
-        self._thread.join(5.0)
+                self._proc.wait(5.0)
+            except subprocess.TimeoutExpired:
+                self._proc.kill()
+                self._proc.wait(2.0)
+        self._regs.close(unlink=True)
+        self._regs = None
 
 
 class ModbusBridgeParams(Params):
