@@ -47,7 +47,11 @@ leadwise flow, structural velocity included.  The flexible blade's elastic cone 
 element by beta + g in V_x and in its thrust component, as AeroDyn orients the BEM
 of each node by the deflected blade (``BEM_Mod`` 1, the frame without sweep, pitch
 and twist): a blade bent 4.5 m downwind at the tip (10 m/s) converts 0.7 % less
-than the straight one.  The element radius stays the undeflected s cos beta (the
+than the straight one.  A curved (prebent) blade's nodes are coned the same way by AeroDyn's
+``BlCrvAng`` (a per-element parameter, 0 for a straight blade; on the flexible blades, where it
+and the bending slope make the blade's shape together, see ``BEMAero.from_turbine``): the NREL 2.8-MW tip, curved
+8.3 deg upwind, sees less normal flow, its OoPDefl1 falls by 0.04 m at 22 m/s and the pitch
+that holds rated power by 0.1 deg.  The element radius stays the undeflected s cos beta (the
 bending shortening and the precone's radial shift of a 4.5 m tip deflection,
 -0.25 / +0.2 m, nearly cancel), and the element loads act on the structure along
 its undeflected directions (the linear model's loads).  With a
@@ -179,7 +183,7 @@ import numpy as np
 from numba import njit
 
 from wtsim.dynamics.aero.bem_induction import F_MIN, fixed_induction, prandtl_factor_d, steady_element
-from wtsim.dynamics.aero.bem_layout import (A_CHORD, A_DS, A_FA, A_R, A_S, A_SIGMA, A_SPAN, A_TWIST,
+from wtsim.dynamics.aero.bem_layout import (A_CHORD, A_CURVE, A_DS, A_FA, A_R, A_S, A_SIGMA, A_SPAN, A_TWIST,
                                             HEADER, N_ARRAYS, N_ELEM_OUT, N_UA_STATES, OBL_GLAUERT,
                                             P_AIDRAG, P_C1, P_C2, P_DYN, P_ELASTIC, P_FIXIND, P_HUBLOSS,
                                             P_K23, P_N, P_NACYAW, P_NGRID, P_NITER, P_OBL, P_PRECONE,
@@ -235,6 +239,7 @@ def _rotor_eval(xind, u, p, y, write_y, work):
     o_tw = o + A_TWIST * N
     o_sg = o + A_SIGMA * N
     o_sp = o + A_SPAN * N
+    o_cv = o + A_CURVE * N
     oc = o + N_ARRAYS * N
     NG = N * G
     ou = oc + 3 * NG
@@ -339,6 +344,10 @@ def _rotor_eval(xind, u, p, y, write_y, work):
             ocm = ocd + NG
             cbk = cb
             sbk = sb
+            crv = p[o_cv + k]
+            if crv != 0.0:                        # the node's curvature cones it (BlCrvAng)
+                cbk = math.cos(beta + crv)
+                sbk = math.sin(beta + crv)
             j = X * N + k
             if elastic:
                 # elastic cone g: cos/sin(beta + g) by the angle sum, g by its series (|g| <= 0.5
@@ -351,8 +360,9 @@ def _rotor_eval(xind, u, p, y, write_y, work):
                 g2 = g * g
                 cg = 1.0 - g2 * (0.5 - g2 * (1.0 / 24.0 - g2 / 720.0))
                 sg = g * (1.0 - g2 * (1.0 / 6.0 - g2 * (1.0 / 120.0 - g2 / 5040.0)))
-                cbk = cb * cg - sb * sg
-                sbk = sb * cg + cb * sg
+                c0k = cbk
+                cbk = c0k * cg - sbk * sg
+                sbk = sbk * cg + c0k * sg
             Vx = Uxa * cbk - wr * sbk
             Vy = Om * rk - wt
             if elastic:

@@ -92,6 +92,9 @@ class BEMAeroParams(Params):
     element_width_m: np.ndarray = Field(description="element span (integration weight) [m]")
     chord_m: np.ndarray
     twist_rad: np.ndarray
+    curve_angle_rad: np.ndarray | None = Field(default=None, description="(N,) the element's out-of-plane "
+                                               "curvature angle (AeroDyn BlCrvAng, positive downwind), added "
+                                               "to the precone in its normal flow and thrust; None: straight")
     polar_cl: np.ndarray = Field(description="(N, n_grid) lift coefficients on the common grid")
     polar_cd: np.ndarray
     polar_cm: np.ndarray
@@ -151,6 +154,11 @@ class BEMAeroParams(Params):
     @classmethod
     def _ua_mat(cls, v):
         return None if v is None else _ro(v, 2)
+
+    @field_validator("curve_angle_rad", mode="before")
+    @classmethod
+    def _curve_vec(cls, v):
+        return None if v is None else _ro(np.asarray(v, dtype=float), 1)
 
     @field_validator("ua_enabled", mode="before")
     @classmethod
@@ -333,7 +341,8 @@ class BEMAero(Block):
         head[L.P_SPEC:L.P_SPEC + 7] = p.aoa_grid_spec
         r = s * np.cos(p.precone_rad)
         arrays = [s, r, p.element_width_m, p.chord_m, p.twist_rad, K.fa_weighting(s / R),
-                  3.0 * p.chord_m / (2.0 * np.pi * s), s - p.hub_radius_m]
+                  3.0 * p.chord_m / (2.0 * np.pi * s), s - p.hub_radius_m,
+                  np.zeros(n) if p.curve_angle_rad is None else p.curve_angle_rad]
         if p.unsteady_airfoil:
             ua = np.concatenate([p.ua_coefficients.ravel(), p.ua_enabled])
         else:
@@ -409,8 +418,17 @@ class BEMAero(Block):
                      dynamic_inflow: bool = True, oblique_model: str = "schepers",
                      initial_yaw_error: float = 0.0, name: str = "aero", layout: str = "structural",
                      polar_method: str = "linear", connect: dict | None = None,
-                     unsteady_airfoil: bool | None = None, **overrides) -> "BEMAero":
+                     unsteady_airfoil: bool | None = None, curvature: bool | None = None,
+                     **overrides) -> "BEMAero":
         """A block for ``turbine`` (a :class:`~wtsim.model.turbine.Turbine`).
+
+        ``curvature``: cone the elements by the deck's blade curvature ``BlCrvAng``
+        (:func:`curve_angle_from_deck`); None: on the flexible blades (:class:`BEMAeroElastic`,
+        where it and the elastic bending slope make the blade's shape together, as in AeroDyn;
+        also the structural model's working-point loads), off on the rigid ones, which stand for
+        the blade in operation: a prebent blade is built to be bent straight by its loads (the
+        NREL 2.8-MW tip, 2.5 m upwind, bends 4.4-7.3 m downwind from 7 m/s to rated; with the
+        curvature the rigid model's region-2 power falls 1.5 % short of OpenFAST's flexible one).
 
         ``initial_rotor_speed`` defaults to the rated rotor speed of the process
         file; ``initial_pitch`` [rad] may be one value or three.  ``unsteady_airfoil``
@@ -441,6 +459,8 @@ class BEMAero(Block):
             air_density_kg_m3=deck.air_density_kg_m3, tip_radius_m=deck.tip_radius_m,
             hub_radius_m=deck.hub_radius_m, precone_rad=deck.precone_rad, tilt_rad=-deck.shaft_tilt_rad,
             element_s_m=el.s_m, element_width_m=el.width_m, chord_m=el.chord_m, twist_rad=el.twist_rad,
+            curve_angle_rad=curve_angle_from_deck(deck, el.s_m) if (cls.elastic if curvature is None
+                                                                     else curvature) else None,
             polar_cl=el.cl, polar_cd=el.cd, polar_cm=el.cm,
             aoa_grid_spec=tuple(float(v) for v in el.table.grid.spec),
             dynamic_inflow=dynamic_inflow, oblique_model=oblique_model,
@@ -453,6 +473,23 @@ class BEMAero(Block):
             drag_in_axial_induction=flag("AIDrag", True), drag_in_tangential_induction=flag("TIDrag", True))
         kw.update(overrides)
         return cls(name, BEMAeroParams(**kw), connect=connect)
+
+
+def curve_angle_from_deck(deck, s_m) -> np.ndarray | None:
+    """AeroDyn's blade curvature angle ``BlCrvAng`` at the elements (distance ``s_m`` from the apex),
+    or None for a straight blade.  AeroDyn orients each node's BEM by the node's own frame, which
+    the curvature tilts out of plane (BEM_Mod 1: the frame without sweep, pitch and twist), so the
+    node's cone is precone + BlCrvAng + elastic slope; the prebend offset ``BlCrvAC`` itself (the
+    radius changes by BlCrvAC sin(precone), centimetres) is left out."""
+    bl = deck.raw.get("AeroDynBlade")
+    if isinstance(bl, list):
+        bl = bl[0] if bl else None
+    if not bl or "BlCrvAng" not in bl:
+        return None
+    ang = np.radians(np.asarray(bl["BlCrvAng"], float))
+    if not np.any(ang != 0.0):
+        return None
+    return np.interp(np.asarray(s_m, float) - float(deck.hub_radius_m), np.asarray(bl["BlSpn"], float), ang)
 
 
 class BEMAeroPerBlade(BEMAero):

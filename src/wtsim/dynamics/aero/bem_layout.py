@@ -30,9 +30,10 @@ P_UACUT = 37         # |alpha| [rad] above which the airfoil is quasi-steady (Ae
 P_UAUMIN = 38        # relative speed [m/s] below which the airfoil is quasi-steady
 P_FIXIND = 39        # 1: AeroDyn's fixed inductions on the tip / hub radius (fixed_induction), 0: CCBlade's solve
 HEADER = 40
-# arrays after the header, each of length N: s, r, ds, chord, twist, fa, sigma, span
-A_S, A_R, A_DS, A_CHORD, A_TWIST, A_FA, A_SIGMA, A_SPAN = range(8)
-N_ARRAYS = 8
+# arrays after the header, each of length N: s, r, ds, chord, twist, fa, sigma, span, curve angle
+# (AeroDyn BlCrvAng: the node's out-of-plane curvature, added to the precone like the elastic cone)
+A_S, A_R, A_DS, A_CHORD, A_TWIST, A_FA, A_SIGMA, A_SPAN, A_CURVE = range(9)
+N_ARRAYS = 9
 
 # output layout (bem_block): 7 scalars, then 8 element arrays of 3N, then 2 x 3 root moments
 Y_TORQUE, Y_THRUST, Y_POWER, Y_TSR, Y_CP, Y_CT, Y_ABNORMAL = range(7)

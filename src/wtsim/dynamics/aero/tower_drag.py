@@ -2,7 +2,8 @@
 
 The report's aerodynamic conversion (section 4.2) covers the rotor; the wind load on
 the tower itself is the standard cylinder drag that OpenFAST AeroDyn applies with
-``TwrAero = True`` (the reference runs of ``../shared/reference`` have it on).  For the
+``TwrAero = True`` (the NREL 5-MW reference runs of ``../shared/reference`` have it on; a deck
+with ``TwrAero = False``, as the NREL 2.8-MW's, gets a block that loads nothing).  For the
 tower element e between heights z_lo and z_hi (the structural model's joints; the
 rigid foundation below the first joint carries no deflection and is left out):
 
@@ -39,7 +40,7 @@ from pydantic import Field
 
 from wtsim.sim.block import Block, Params, Signal
 
-__all__ = ["TowerDragParams", "TowerDrag", "tower_drag_from_turbine"]
+__all__ = ["TowerDragParams", "TowerDrag", "tower_drag_from_turbine", "tower_aero_on"]
 
 
 class TowerDragParams(Params):
@@ -120,6 +121,15 @@ class TowerDrag(Block):
                          *p.elem_height_m, *p.elem_cd_d_length_m2], dtype=np.float64)
 
 
+def tower_aero_on(deck) -> bool:
+    """The deck's AeroDyn ``TwrAero`` switch (OpenFAST's default False when the key is missing;
+    True/False in any of OpenFAST's spellings)."""
+    v = (deck.raw.get("AeroDyn", {}) or {}).get("TwrAero", False)
+    if isinstance(v, str):
+        return v.strip().strip('"').lower() in ("true", "t", "1")
+    return bool(v)
+
+
 def _table(deck):
     ad = deck.raw.get("AeroDyn", {}) or {}
     z, d, c = (np.asarray(ad.get(k) or [], float) for k in ("TwrElev", "TwrDiam", "TwrCd"))
@@ -137,6 +147,13 @@ def tower_drag_from_turbine(turbine, name: str = "tower_drag", shear_exponent: f
 
     sd = structure_data if structure_data is not None else structure_from_turbine(turbine)
     tw, sub = sd.tower, sd.substructure
+    if not tower_aero_on(turbine.deck):          # AeroDyn TwrAero = False: no drag on the tower
+        deck = turbine.deck
+        return TowerDrag(name, TowerDragParams(
+            air_density_kg_m3=deck.air_density_kg_m3, hub_height_m=float(deck.hub_height_m),
+            shear_exponent=0.0 if shear_exponent is None else float(shear_exponent),
+            elem_height_m=tuple(float(v) for v in tw.elem_cg_height_m),
+            elem_cd_d_length_m2=tuple(0.0 for _ in tw.elem_cg_height_m)))
     zt, dt_, ct = _table(turbine.deck)
     joints = np.asarray(tw.joint_height_m, float)
     top = float(tw.top_height_m)

@@ -863,7 +863,7 @@ def mean_aero_loads(turbine, wind_m_s: float, omega: float, pitch_rad: float, n_
     from wtsim.dynamics.aero.bem_block import BEMAero
 
     if aero is None:
-        aero = BEMAero.from_turbine(turbine, n_elements=n_elements, dynamic_inflow=False,
+        aero = BEMAero.from_turbine(turbine, n_elements=n_elements, dynamic_inflow=False, curvature=True,
                                     oblique_model="none", tilt_rad=0.0, layout=layout)
     u = aero.input_vector(max(float(wind_m_s), 0.0), max(float(omega), 0.0), float(pitch_rad))
     o = aero.evaluate(u)

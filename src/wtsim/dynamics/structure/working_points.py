@@ -283,7 +283,7 @@ def build_working_points(turbine, points: list, dt: float | None = None, *,
         return WorkingPointSet.from_arrays(stored)
     from wtsim.dynamics.aero.bem_block import BEMAero
 
-    aero = BEMAero.from_turbine(turbine, n_elements=sd.blade.n_elements, dynamic_inflow=False,
+    aero = BEMAero.from_turbine(turbine, n_elements=sd.blade.n_elements, dynamic_inflow=False, curvature=True,
                                 oblique_model="none", tilt_rad=0.0, unsteady_airfoil=ua, layout=layout)
     lmap = aero_load_matrix(turbine, sd.blade.n_elements, layout) if layout != "structural" else None
     loads = [mean_aero_loads(turbine, p.wind_m_s, p.omega_rad_s, p.pitch_rad, sd.blade.n_elements, aero,
