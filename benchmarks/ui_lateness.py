@@ -1,15 +1,19 @@
 """Real-time lateness with the operator view attached: a paced run (``--realtime``) with
 ``--ui`` and headless Chromium showing its page for the whole run, against the same run
 without the page.  Prints both runs' lateness p50/p99/max and overruns (from their
-summary.json) as JSON.
+summary.json), the stepping thread's scheduling policy and the machine's load average
+(``os.getloadavg()``) before and after each run as JSON; with ``--write`` also into
+``benchmarks/ui_lateness.json`` (the parts measured replace theirs).
 
-    .venv/bin/python benchmarks/ui_lateness.py [TMAX_S] [OUT_DIR]
+    .venv/bin/python benchmarks/ui_lateness.py [TMAX_S] [OUT_DIR] [with_page|without_ui|both] [--write]
 
+TMAX_S defaults to 600 (the issue's 10 minutes).
 Needs chromium and chromedriver (Debian packages) and selenium.
 """
 from __future__ import annotations
 
 import json
+import os
 import socket
 import subprocess
 import sys
@@ -56,12 +60,24 @@ def without_page(tmax: float, out: Path) -> dict:
 
 
 if __name__ == "__main__":
-    tmax = float(sys.argv[1]) if len(sys.argv) > 1 else 90.0
-    base = Path(sys.argv[2]) if len(sys.argv) > 2 else Path(tempfile.mkdtemp(prefix="wtsim-ui-lateness-"))
-    keys = ("lateness_p50_ms", "lateness_p99_ms", "lateness_max_ms", "overruns", "cpu_load")
+    argv = [a for a in sys.argv[1:] if a != "--write"]
+    tmax = float(argv[0]) if argv else 600.0
+    base = Path(argv[1]) if len(argv) > 1 else Path(tempfile.mkdtemp(prefix="wtsim-ui-lateness-"))
+    which = argv[2] if len(argv) > 2 else "both"
+    keys = ("lateness_p50_ms", "lateness_p99_ms", "lateness_max_ms", "overruns", "steps", "cpu_load", "scheduling")
     res = {}
     for name, fn in (("with_page", with_page), ("without_ui", without_page)):
-        t0 = time.time()
+        if which not in ("both", name):
+            continue
+        load0, t0 = os.getloadavg(), time.time()
         r = fn(tmax, base / name)
-        res[name] = {k: r[k] for k in keys} | {"sim_time_s": tmax}
+        load1 = os.getloadavg()
+        res[name] = {k: r.get(k) for k in keys} | {
+            "sim_time_s": tmax, "measured": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime(t0)),
+            "wall_s": round(time.time() - t0, 1), "loadavg_1_5_15_before": [round(v, 2) for v in load0],
+            "loadavg_1_5_15_after": [round(v, 2) for v in load1]}
     print(json.dumps(res, indent=2))
+    if "--write" in sys.argv:
+        path = Path(__file__).with_suffix(".json")
+        old = json.loads(path.read_text()) if path.exists() else {}
+        path.write_text(json.dumps(old | res, indent=2) + "\n")

@@ -31,6 +31,7 @@ from wtsim.io.outfile import OutFileWriter
 from wtsim.io.summary import channel_stats, write_summary
 from wtsim.model.plant import build_plant
 from wtsim.model.run import Run, write_run_yaml
+from wtsim.model.scenario import OPERATOR_COMMANDS
 from wtsim.model.turbine import Turbine, load_turbine
 from wtsim.sim.profile import block_costs_us
 from wtsim.sim.realtime import OverrunStop, RealtimeStats, run_realtime
@@ -69,7 +70,10 @@ def simulate(run: Run, out_dir: str | Path = "runs/latest", turbine: Turbine | N
     ``operator``: a live operator (:class:`wtsim.ui.operator.LiveOperator`): it may replace
     blocks of the plant before the diagram is built (``prepare``), steps the run itself
     (``drive``, applying its commands at step boundaries), and gives the run as operated
-    (its commands and faults added) for ``summary.json`` and ``run.yaml``.
+    (its commands and faults added) for ``summary.json`` and ``run.yaml``.  A run whose
+    commands include the operator's yaw or wind commands (:data:`OPERATOR_COMMANDS`, e.g.
+    ``wtsim run --from`` a session's summary.json) is stepped by a live operator without a
+    page, which applies them at their steps as the session did.
     ``checkpoint``: a :class:`wtsim.io.checkpoint.Checkpointing` (``--checkpoint-every``,
     ``--resume``): it writes checkpoints as the run goes, or continues the run from one,
     appending to its outputs."""
@@ -83,6 +87,9 @@ def simulate(run: Run, out_dir: str | Path = "runs/latest", turbine: Turbine | N
     tmax, realtime = run.duration_s, run.realtime.enabled
     np.random.seed(run.seed)  # reserved for stochastic blocks; they take their own Generator
     plant = build_plant(turbine, run, run_dir=out_dir)
+    if operator is None and any(c.command in OPERATOR_COMMANDS for c in run.commands):
+        from wtsim.ui.operator import LiveOperator    # yaw and wind commands act between steps
+        operator = LiveOperator(speed=None)
     if operator is not None:
         operator.prepare(plant, run, out_dir)
     diagram = Diagram(plant.blocks, plant.dt)

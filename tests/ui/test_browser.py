@@ -5,7 +5,8 @@
   within 2 s, and the run's outputs show the pitch going to feather from that step and the
   rotor stopping (the screenshot docs/operator_view.png is written here);
 * an oil-pump failure injected from the page with the devices: the oil pressure falls on
-  the page, the low-oil-pressure trip is in the event list and in summary.json;
+  the page, the low-oil-pressure trip is in the event list and in summary.json; a yaw
+  target set on the page before it: the yaw drives turn the nacelle towards it;
 * ``wtsim view`` of the ``make run`` case: the slider at t = 90 s shows wtsim.out's row.
 
 Skipped, with the reason, where chromium or chromedriver is not installed
@@ -137,6 +138,11 @@ def test_live_page_oil_pump_failure_trips(browser, tmp_path):
         _wait(browser, lambda d: _text(d, "state") == "production" and float(_text(d, "simtime")) > 3.0, 900)
         p0 = _value(browser, "GbxOilP")
         assert p0 > 1.0
+        target = browser.find_element("id", "yaw-target")            # a yaw target on the page
+        target.clear()
+        target.send_keys("5")
+        browser.find_element("id", "btn-yaw").click()
+        _wait(browser, lambda d: "yaw target 5 deg" in _text(d, "reply"), 10)
         Select(browser.find_element("id", "fault-kind")).select_by_value("pump_failure")
         Select(browser.find_element("id", "fault-device")).select_by_value("gearbox_oil_pump")
         browser.find_element("id", "btn-fault").click()
@@ -152,6 +158,11 @@ def test_live_page_oil_pump_failure_trips(browser, tmp_path):
     s = json.loads((tmp_path / "oil" / "summary.json").read_text())
     (f,) = s["run"]["faults"]
     assert f["kind"] == "pump_failure" and f["device"] == "gearbox_oil_pump"
+    (y,) = [c for c in s["run"]["commands"] if c["command"] == "yaw"]
+    assert y["value"] == 5.0 and y["at_s"] < f["at_s"]
+    names, _, d = read_out(tmp_path / "oil" / "wtsim.out")
+    yaw = d[:, names.index("NacYaw")]
+    assert np.all(yaw[d[:, 0] <= y["at_s"]] == 0.0) and 3.0 < yaw[-1] < 6.0    # the yaw drives turned it
     trips = [e for e in s["operator"]["events"] if e["kind"] == "trip"]
     assert trips and trips[0]["code"] == 5 and trips[0]["t"] > f["at_s"] + 9.0
 

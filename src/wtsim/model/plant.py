@@ -533,7 +533,7 @@ def build_plant(turbine: Turbine, run: Run, run_dir: Path | None = None) -> Plan
                 full_torque_n_m=proc.shaft_brake.full_torque_n_m if proc.shaft_brake else deck.hss_brake_torque_n_m,
                 deploy_time_s=proc.shaft_brake.deploy_time_s if proc.shaft_brake else deck.hss_brake_deploy_s,
                 initial_fraction=1.0 if initial_state == "parked" else 0.0))]),
-        _supervisor(turbine, op, run.commands, initial_state),
+        _supervisor(turbine, op, [c for c in run.commands if c.command in COMMAND_CODES], initial_state),
         _operator(run.modbus, run.allow_remote, dt, turbine if devices else None),
         _protection(turbine, devices),
         *([] if devices else [_gearbox_efficiency(turbine)]),

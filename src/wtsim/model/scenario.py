@@ -6,6 +6,7 @@ A scenario file (:mod:`wtsim.model.run`, ``wtsim run SCENARIO.yaml``) lists them
       - {kind: pitch_stuck, at_s: 30, blade: 2}
       - {kind: sensor_offset, at_s: 50, signal: meas_gen_speed_rad_s, value: 2.0}
     commands:
+      - {at_s: 60, command: yaw, value: 15}
       - {at_s: 90, command: emergency_stop}
 
 Faults (``kind``):
@@ -47,6 +48,14 @@ A turbine without a gearbox (a direct drive) has no gearbox oil pump, pump motor
 filter: those faults are refused when its plant is built (one ConfigError naming the
 fault and the devices it has).
 
+Commands: ``start``, ``normal_stop``, ``emergency_stop``, ``reset`` go to the
+supervisor (its operator command code at that step); the operator's
+:data:`OPERATOR_COMMANDS` act on the plant between steps (:mod:`wtsim.ui.operator`):
+``yaw`` (a nacelle yaw target [deg]: with the devices the yaw logic drives the yaw drives
+to it and holds it, without them the nacelle is set to it, an ideal yaw), ``yaw_auto``
+(with the devices: back to following the wind vane), ``wind_mean``, ``wind_gust`` and
+``turbulence`` (the page's wind changes, on the wind's table or the turbulence switch).
+
 ``pitch_stuck`` and ``pitch_runaway`` act on the reduced pitch servo and, with
 the devices, on the full pitch servo.
 """
@@ -54,7 +63,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, model_serializer, model_validator
 
 from wtsim.control.interface import MEASUREMENTS
 
@@ -134,6 +143,39 @@ class Fault(_Strict):
         return self
 
 
+#: the operator's commands that act on the plant between two steps rather than through the
+#: supervisor (:mod:`wtsim.ui.operator` applies them, also in a run without the page), with
+#: their value's range and unit: a nacelle yaw target (``yaw_auto``: back to the automatic
+#: yaw), a new mean wind, a gust, the turbulence switched off (0) or on (1)
+OPERATOR_COMMANDS: dict[str, tuple[float, float, str] | None] = {
+    "yaw": (-180.0, 180.0, "nacelle yaw target [deg]"), "yaw_auto": None,
+    "wind_mean": (0.0, 60.0, "mean wind [m/s]"), "wind_gust": (0.1, 20.0, "gust rise [m/s]"),
+    "turbulence": (0.0, 1.0, "turbulence 0 off, 1 on")}
+
+
 class Command(_Strict):
     at_s: float = Field(ge=0, description="time of the operator command [s]")
-    command: Literal["start", "normal_stop", "emergency_stop", "reset"]
+    command: Literal["start", "normal_stop", "emergency_stop", "reset", "yaw", "yaw_auto", "wind_mean",
+                     "wind_gust", "turbulence"]
+    value: float | None = Field(None, description="the value of yaw [deg], wind_mean [m/s], wind_gust [m/s], "
+                                "turbulence (0 off, 1 on)")
+
+    @model_validator(mode="after")
+    def _check(self):
+        rng = OPERATOR_COMMANDS.get(self.command)
+        if rng is None and self.value is not None:
+            raise ValueError(f"{self.command} takes no value")
+        if rng is not None:
+            lo, hi, what = rng
+            if self.value is None or not lo <= self.value <= hi:
+                raise ValueError(f"{self.command} needs value: {what} in {lo:g}..{hi:g}, got {self.value!r}")
+            if self.command == "turbulence" and self.value not in (0.0, 1.0):
+                raise ValueError(f"turbulence needs value 0 (off) or 1 (on), got {self.value!r}")
+        return self
+
+    @model_serializer(mode="wrap")
+    def _dump(self, handler):
+        d = handler(self)
+        if self.value is None:         # a supervisor command records (and digests) as before
+            d.pop("value", None)
+        return d

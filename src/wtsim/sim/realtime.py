@@ -23,10 +23,21 @@ description (:mod:`wtsim.model.run`).  The overrun policy is ``warn`` (count it 
 carry on; the next steps start late until the backlog is worked off) or ``stop``
 (end the run at the first overrun, keeping the outputs).  The clock and the sleep function can be
 injected, so the pacing logic is tested with a fake clock.
+
+While it paces, the stepping thread runs at the real-time scheduling priority
+``SCHED_FIFO`` :data:`RT_PRIORITY` where the operating system permits it (Linux, as
+root or with ``CAP_SYS_NICE`` / an ``RLIMIT_RTPRIO``; environment variable
+``WTSIM_RT_PRIORITY``: another priority 1..99, or 0 for none), so that other programs on
+the machine (a browser showing the operator view, a compiler) do not delay its steps;
+where it is not permitted it runs at the normal priority.  Its former policy is restored
+after the paced loop; ``summary.json`` says which it ran at (``realtime.scheduling``).
+The kernel's real-time throttling (``/proc/sys/kernel/sched_rt_runtime_us``, 95 % by
+default) still leaves the other programs a share of the core if a step never ends.
 """
 from __future__ import annotations
 
 import gc
+import os
 import time
 from dataclasses import dataclass, field
 from typing import Literal
@@ -45,6 +56,33 @@ class RealtimeSpec(BaseModel):
                          "real time, 2 or 10 a paced run faster than real time")
 
 
+#: SCHED_FIFO priority of the paced stepping thread (module docstring)
+RT_PRIORITY = 50
+
+
+def raise_priority() -> tuple[str, tuple | None]:
+    """Put the calling thread at SCHED_FIFO (module docstring): (what it runs at, the former
+    policy and parameters to restore, or None if unchanged)."""
+    env = os.environ.get("WTSIM_RT_PRIORITY", "").strip()
+    prio = int(env) if env.isdigit() and int(env) <= 99 else RT_PRIORITY
+    if prio == 0:
+        return "normal (WTSIM_RT_PRIORITY=0)", None
+    try:
+        old = (os.sched_getscheduler(0), os.sched_getparam(0))
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(prio))
+    except (AttributeError, OSError) as e:        # not Linux, or not permitted
+        return f"normal (SCHED_FIFO not permitted: {e})", None
+    return f"SCHED_FIFO {prio}", old
+
+
+def restore_priority(old: tuple | None) -> None:
+    if old is not None:
+        try:
+            os.sched_setscheduler(0, old[0], old[1])
+        except OSError:
+            pass
+
+
 class OverrunStop(RuntimeError):
     """Raised with ``--on-overrun stop`` at the first overrun."""
 
@@ -59,6 +97,7 @@ class RealtimeStats:
     busy_s: float = 0.0
     max_step_s: float = 0.0
     overrun_at_s: list[float] = field(default_factory=list)     # simulated times (first 100)
+    scheduling: str = "normal"                                   # the paced thread's policy
 
     def summary(self) -> dict:
         lat = np.asarray(self.lateness_s) if self.lateness_s else np.zeros(1)
@@ -73,6 +112,7 @@ class RealtimeStats:
             "max_step_ms": 1e3 * self.max_step_s,
             "wall_time_s": self.wall_s,
             "cpu_load": self.busy_s / self.wall_s if self.wall_s > 0 else 0.0,
+            "scheduling": self.scheduling,
         }
 
 
@@ -124,6 +164,7 @@ def run_realtime(sim, tmax: float, spec: RealtimeSpec = RealtimeSpec(), progress
     gc_was_enabled = gc.isenabled()
     gc.collect()
     gc.disable()
+    stats.scheduling, old_policy = raise_priority()
     pacer.start()
     k0 = sim.k
     try:
@@ -147,6 +188,7 @@ def run_realtime(sim, tmax: float, spec: RealtimeSpec = RealtimeSpec(), progress
                 progress(sim.t, clock() - pacer.t0, stats)
     finally:
         stats.wall_s = clock() - pacer.t0
+        restore_priority(old_policy)
         if gc_was_enabled:
             gc.enable()
     return stats

@@ -11,36 +11,51 @@ at step boundaries, and the decimated data for the page.
   (one base step at a time, the same pacer and statistics), or in a batch run paced at
   a speed factor (1x, 2x, 10x of real time, or as fast as possible) with pause, resume
   and single steps;
-* takes operator messages from the server thread (:meth:`submit`), validates them there
-  (an unknown command or a bad value is answered with a message; the run goes on), and
-  applies the accepted ones at the next step boundary: an operator command as the
-  supervisor's network command code for one step (the supervisor acts in that step's
-  update, as for a scheduled command at that step's time), a fault as the scenario fault
-  at that time (:mod:`.plantio`), a wind change in the wind's table;
+* takes the page's messages from the server process (:mod:`.bridge`: a non-blocking look
+  at its socket between two steps), validates them (:meth:`submit`: an unknown command or
+  a bad value is answered with a message; the run goes on), and applies the accepted ones
+  at the next step boundary: an operator command as the supervisor's network command code
+  for one step (the supervisor acts in that step's update, as for a scheduled command at
+  that step's time), a fault as the scenario fault at that time (:mod:`.plantio`), a wind
+  change in the wind's table or its turbulence switch, a yaw target (below);
 * records each action with its simulated time, so that the run as operated
-  (:meth:`operated_run`: the scenario's faults and commands with the operator's added, a
-  changed uniform wind as a ``.wnd`` file) repeats with ``wtsim run --from`` its
-  ``summary.json`` or ``run.yaml``; the actions, the state and trip changes are in
-  ``summary.json`` (``operator``) and in ``operator_events.json``.
+  (:meth:`operated_run`: the scenario's faults and commands with the operator's added)
+  repeats with ``wtsim run --from`` its ``summary.json`` or ``run.yaml``; the actions, the
+  state and trip changes are in ``summary.json`` (``operator``) and in
+  ``operator_events.json``.  The yaw and wind actions are recorded as the commands of
+  :data:`wtsim.model.scenario.OPERATOR_COMMANDS`; a run that has such commands is stepped
+  by a LiveOperator without a page (:func:`wtsim.session.simulate`), which applies each at
+  its step exactly as the session did, so the replay gives the same ``wtsim.out``.
+
+The yaw target (``yaw``, degrees, clockwise positive as ``NacYaw``): with the devices the
+yaw system's wind-vane filter is held at the target direction before every step, so its
+misalignment output (what the yaw logic yaws on) is target - nacelle yaw, and the
+automatic yaw sequence drives the nacelle there through the yaw drive model (brakes
+released, motors CW or CCW, stopped within the stop band, brakes applied) and keeps it
+there; while a target is held the yaw logic starts at once (start delay 0) on an error of
+twice its stop band (instead of its start level).  ``yaw_auto`` gives the yaw logic its own
+levels back and lets the vane follow the wind again (the yaw follows after its filter and
+start delay).  Without the devices the plant has no yaw drive: the nacelle yaw (a
+constant of the plant) is set to the target from the next step (an ideal yaw drive);
+``yaw_auto`` is refused there.
 
 The page's data are published every 0.05 s of simulated time in real time, at most every
-0.05 s of wall time otherwise (10-20 Hz), into a history the server thread reads under a
-lock (the simulation thread never waits on a socket).
+0.05 s of wall time otherwise (10-20 Hz), into the shared-memory ring of :mod:`.bridge`
+(the simulation never waits on the server or a socket); the status (lateness, overruns)
+goes twice a second.
 """
 from __future__ import annotations
 
 import json
 import math
-import threading
+import select
 import time
-from collections import deque
-from itertools import islice
 from pathlib import Path
 
 import numpy as np
 
 from wtsim.control.supervisor import COMMAND_CODES, STATE_NAMES
-from wtsim.model.scenario import COMMAND_NAMES, FAULT_DEVICES, FAULT_KINDS, Command, Fault
+from wtsim.model.scenario import COMMAND_NAMES, FAULT_DEVICES, FAULT_KINDS, OPERATOR_COMMANDS, Command, Fault
 from wtsim.sim.block import Block, Params
 from wtsim.ui import plantio
 
@@ -49,7 +64,9 @@ TRIP_NAMES = {0: "none", 1: "generator overspeed", 2: "high wind", 3: "gearbox o
               8: "converter fault"}
 SPEEDS = {"1": 1.0, "2": 2.0, "10": 10.0, "max": None}
 PUBLISH_S = 0.05                 # 20 Hz
-HISTORY_S = 600.0                # what a page that connects late gets: the last 10 min
+STATUS_EVERY = 10                # publications per status message (2 Hz)
+#: the page's wind messages as the operator commands that record them
+WIND_COMMANDS = {"mean": "wind_mean", "gust": "wind_gust", "turbulence": "turbulence"}
 
 
 class PanelParams(Params):
@@ -93,7 +110,9 @@ class _PacedSim:
 
     def advance(self, n: int) -> None:
         op = self.op
-        if op._pending or op._code_on:
+        if op.chan is not None:
+            op._poll()
+        if op._pending or op._code_on or op._yaw_vane is not None or (op._script and op._script[0][0] <= self.sim.k):
             op._boundary(self.sim)
         self.sim.advance(n)
         op._after(self.sim, every_step=True)
@@ -107,15 +126,13 @@ class LiveOperator:
         self.speed = speed
         self.paused = paused
         self._steps = 0
-        self._lock = threading.Lock()
-        self._wake = threading.Event()
+        self.chan = None                       # the server process's socket (.bridge), if any
+        self.ring = None
         self._pending: list[tuple[int, dict]] = []
         self._code_on, self._code_k = False, -1
         self.actions: list[dict] = []          # applied operator actions (simulated time)
         self.events: list[dict] = []           # state / trip changes seen live
-        self._seq = 0
-        self.history: deque = deque()
-        self.replies: list[dict] = []
+        self._n_pub = 0
         self.rt_stats = None
         self.status = "starting"
         self.sim = None
@@ -123,7 +140,8 @@ class LiveOperator:
         self._faults: list[Fault] = []
         self._commands: list[Command] = []
         self._wind_rows = None
-        self._wind_replayable = True
+        self._script: list[tuple[int, Command]] = []   # the run's own operator commands, by step
+        self._yaw_vane = None                  # (cos, sin) of the held yaw target (devices)
         self._msg_id = 0
 
     # ------------------------------------------------------------------ build
@@ -142,6 +160,27 @@ class LiveOperator:
         self.panel = self.blocks.get("operator") or self.blocks.get("modbus")
         self.wind_kind = plantio.wind_kind(self.blocks["wind"]) if "wind" in self.blocks else None
         self.turbulent = (self.wind_kind == "blade" and self.blocks["wind"].params.helices is not None)
+        self.yaw_kind = "drive" if "yaw" in self.blocks else "ideal" if any(
+            s.name == "nacelle_yaw_rad" for s in getattr(self.blocks.get("no_devices"), "outputs", ())) else None
+        self._script = sorted(((int(round(c.at_s / self.dt)), c) for c in run.commands
+                               if c.command in OPERATOR_COMMANDS), key=lambda kc: kc[0])
+        self._check_script()
+
+    def _check_script(self) -> None:
+        """The run's own operator commands, each checked against the plant before it runs."""
+        for _, c in self._script:
+            msg = ({"cmd": "wind", "wind": {next(k for k, v in WIND_COMMANDS.items() if v == c.command):
+                                            bool(c.value) if c.command == "turbulence" else c.value}}
+                   if c.command in WIND_COMMANDS.values() else {"cmd": c.command, "value": c.value})
+            try:
+                self._check(msg if c.value is not None else {"cmd": c.command})
+            except Rejected as e:
+                from wtsim.errors import ConfigError
+                raise ConfigError(None, "commands", f"{c.command} at {c.at_s:g} s: {e}") from None
+
+    def connect(self, chan) -> None:
+        """The server process's end of the socket (:class:`wtsim.ui.server.UiServer`)."""
+        self.chan = chan
 
     def _attach(self, sim) -> None:
         d = self.sim_d = sim.d
@@ -159,7 +198,19 @@ class LiveOperator:
         self._every = max(1, int(round(PUBLISH_S / self.dt)))
         self._last_pub_wall = 0.0
         self.tmax = self.run.duration_s
+        if self.yaw_kind == "drive":
+            from wtsim.devices.yaw import S_VC, S_VS
+            y0, _ = d.store.offsets["yaw"]
+            self._vane_ix = (y0 + S_VC, y0 + S_VS)
+        elif self.yaw_kind == "ideal":
+            outs = self.blocks["no_devices"].outputs
+            j = sum(o.size for o in outs[:[o.name for o in outs].index("nacelle_yaw_rad")])
+            self._yaw_param = self._p_off["no_devices"][0] + j
         self.sim = sim                               # ready: meta() answers from here on
+        if self.chan is not None:
+            from wtsim.ui.bridge import SampleRing
+            self.ring = SampleRing(1 + len(self.keys))
+            self.chan.send({**self.meta(), "ring": self.ring.path})
 
     def meta(self) -> dict:
         """What the page needs first: the channels and what the plant offers."""
@@ -173,7 +224,7 @@ class LiveOperator:
                 "states": list(STATE_NAMES), "trips": {str(k): v for k, v in TRIP_NAMES.items()},
                 "commands": list(COMMAND_NAMES), "fault_kinds": list(FAULT_KINDS), "fault_devices": faults,
                 "sensor_signals": list(MEAS), "wind": {"kind": self.wind_kind, "turbulent": self.turbulent},
-                "turbine": self.run.turbine, "controller": self.run.controller}
+                "yaw": self.yaw_kind, "turbine": self.run.turbine, "controller": self.run.controller}
 
     # ------------------------------------------------------------------ drive
     def drive(self, sim, progress=None) -> None:
@@ -189,13 +240,7 @@ class LiveOperator:
                     if progress is not None:
                         progress(t, wall, st)
 
-                import sys
-                interval = sys.getswitchinterval()
-                sys.setswitchinterval(2e-4)     # the server thread hands the GIL back within 0.2 ms
-                try:
-                    self.rt_stats = run_realtime(_PacedSim(sim, self), self.tmax, self.run.realtime, progress=cb)
-                finally:
-                    sys.setswitchinterval(interval)
+                self.rt_stats = run_realtime(_PacedSim(sim, self), self.tmax, self.run.realtime, progress=cb)
             else:
                 self._drive_batch(sim, progress)
             self.status = "completed"
@@ -203,7 +248,25 @@ class LiveOperator:
             self.status = f"{type(e).__name__}: {e}"
             raise
         finally:
-            self._publish(sim)
+            self._publish(sim, status=True)
+            if self.chan is not None:
+                self.chan.flush()
+            if self.ring is not None:
+                self.ring.close()
+
+    def _wait(self, timeout: float) -> None:
+        """Sleep up to ``timeout``, woken by a message from the page."""
+        if self.chan is not None and not self.chan.closed:
+            select.select([self.chan.sock], [], [], timeout)
+            self._poll()
+        else:
+            time.sleep(timeout)
+
+    def _poll(self) -> None:
+        """The page's messages arrived so far (between two steps): validated, queued, answered."""
+        for m in self.chan.poll():
+            if isinstance(m, dict) and m.get("op") == "msg":
+                self.chan.send(self.submit(m.get("msg")))
 
     def _drive_batch(self, sim, progress) -> None:
         dt = self.dt
@@ -213,11 +276,12 @@ class LiveOperator:
         chunk = max(1, int(round(0.01 / dt)))
         last_progress = clock()
         while sim.k < n_total:
+            if self.chan is not None:
+                self._poll()
             self._boundary(sim)
             if self.paused and self._steps <= 0:
                 self._publish(sim)
-                self._wake.wait(0.05)
-                self._wake.clear()
+                self._wait(0.05)
                 anchor_w, anchor_k = clock(), sim.k
                 continue
             if speed != self.speed:
@@ -231,11 +295,14 @@ class LiveOperator:
             else:
                 ahead = (sim.k - anchor_k) * dt / speed - (clock() - anchor_w)
                 if ahead > 0:
-                    self._wake.wait(min(ahead, 0.02))
-                    self._wake.clear()
+                    self._wait(min(ahead, 0.02))
                     continue
                 n = max(1, int(round(0.02 * speed / dt)))
             n = min(n, n_total - sim.k)
+            if self._script:                  # the run's own operator commands at their steps
+                n = max(1, min(n, self._script[0][0] - sim.k))
+            if self._yaw_vane is not None:    # a held yaw target: written before every step
+                n = 1
             w0 = clock()
             sim.advance(n)
             if speed is None and not self.paused:      # chunks of about 20 ms of wall time
@@ -248,23 +315,32 @@ class LiveOperator:
 
     # ----------------------------------------------------- step boundaries
     def _boundary(self, sim) -> None:
-        """Between two steps: clear last step's command code, apply what is pending."""
+        """Between two steps: hold the yaw target, apply the run's own operator commands due,
+        clear last step's command code, apply what is pending."""
         x = sim.d.store.x
+        if self._yaw_vane is not None:
+            x[self._vane_ix[0]], x[self._vane_ix[1]] = self._yaw_vane
+        while self._script and self._script[0][0] <= sim.k:
+            _, c = self._script.pop(0)
+            try:
+                text = self._operate(sim, c.command, c.value, c.at_s)
+            except Rejected as e:
+                from wtsim.errors import ConfigError
+                raise ConfigError(None, "commands", f"{c.command} at {c.at_s:g} s: {e}") from None
+            self.actions.append({"t": c.at_s, "action": c.command, "detail": text, "scheduled": True})
+        cleared = False
         if self._code_on:
             if sim.k <= self._code_k:           # not stepped yet (paused): the code stays
                 return
             x[self._code_ix] = 0.0
-            self._code_on = False
-            return                              # one step of 0 before the next command
+            self._code_on, cleared = False, True   # one step of 0 before the next command
         if not self._pending:
             return
-        with self._lock:
-            todo, self._pending = self._pending, []
+        todo, self._pending = self._pending, []
         t = sim.k * self.dt
         for i, (mid, msg) in enumerate(todo):
-            if msg["cmd"] in COMMAND_CODES and self._code_on:
-                with self._lock:                # one command per boundary: the rest waits
-                    self._pending = todo[i:] + self._pending
+            if msg["cmd"] in COMMAND_CODES and (self._code_on or cleared):
+                self._pending = todo[i:] + self._pending     # one command per boundary: the rest waits
                 break
             try:
                 text = self._apply(sim, msg, t)
@@ -293,8 +369,52 @@ class LiveOperator:
             self._faults.append(f)
             return _fault_text(f)
         if cmd == "wind":
-            return self._wind(sim, msg, t)
-        raise Rejected(f"unknown command {cmd!r}")
+            (key, v), = msg["wind"].items()
+            name, value = WIND_COMMANDS[key], float(v)
+        elif cmd in ("yaw", "yaw_auto"):
+            name, value = cmd, (None if cmd == "yaw_auto" else float(msg["value"]))
+        else:
+            raise Rejected(f"unknown command {cmd!r}")
+        text = self._operate(sim, name, value, t)
+        self._commands.append(Command(at_s=t, command=name, value=value))
+        return text
+
+    def _manual_yaw(self, sim, on: bool) -> None:
+        """A held yaw target: the yaw logic starts at once (start delay 0) and at twice its
+        stop band (instead of its start level); ``on`` False: its own levels again."""
+        if "aux" not in self._p_off:
+            return
+        from wtsim.devices.auxiliary_logic import A_Y_DELAY, A_Y_START, A_Y_STOP
+        p0 = self._p_off["aux"][0]
+        own = np.asarray(self.blocks["aux"].pack_params(), dtype=np.float64)
+        sim.d.params[p0 + A_Y_START] = 2.0 * own[A_Y_STOP] if on else own[A_Y_START]
+        sim.d.params[p0 + A_Y_DELAY] = 0.0 if on else own[A_Y_DELAY]
+
+    def _operate(self, sim, name: str, value, t: float) -> str:
+        """An operator command of :data:`OPERATOR_COMMANDS` at ``t`` (this step)."""
+        if name == "yaw":
+            return self._yaw(sim, value)
+        if name == "yaw_auto":
+            if self.yaw_kind != "drive":
+                raise Rejected("yaw_auto: this plant has no yaw drive to yaw automatically (start it with --devices)")
+            self._yaw_vane = None
+            self._manual_yaw(sim, False)
+            return "yaw automatic (following the wind vane)"
+        key = {v: k for k, v in WIND_COMMANDS.items()}[name]
+        return self._wind(sim, {"wind": {key: bool(value) if key == "turbulence" else value}}, t)
+
+    def _yaw(self, sim, deg: float) -> str:
+        rad = math.radians(deg)
+        if self.yaw_kind == "drive":
+            self._yaw_vane = (math.cos(rad), math.sin(rad))
+            x = sim.d.store.x
+            x[self._vane_ix[0]], x[self._vane_ix[1]] = self._yaw_vane
+            self._manual_yaw(sim, True)
+            return f"yaw target {deg:g} deg (the yaw drives)"
+        if self.yaw_kind == "ideal":
+            sim.d.params[self._yaw_param] = rad
+            return f"yaw {deg:g} deg (no yaw drive in this plant: an ideal yaw)"
+        raise Rejected("yaw: this plant has no nacelle yaw to command")
 
     def _set_faults(self, sim, faults) -> None:
         from wtsim.model.plant import fault_parameters
@@ -317,7 +437,6 @@ class LiveOperator:
             on = bool(w["turbulence"])
             p0, _ = self._p_off["wind"]
             sim.d.params[p0 + plantio._BW_TURB] = 1.0 if on else 0.0
-            self._wind_replayable = False
             return f"turbulence {'on' if on else 'off'}"
         if "mean" in w:
             rows, text = plantio.mean_change(self._wind_rows, t, w["mean"]), f"mean wind {w['mean']:g} m/s"
@@ -329,8 +448,6 @@ class LiveOperator:
             raise Rejected(str(e)) from None
         self._repack(sim, new)
         self._wind_rows = rows
-        if self.wind_kind != "uniform":
-            self._wind_replayable = False
         return text
 
     def _after(self, sim, every_step: bool = False) -> None:
@@ -348,6 +465,7 @@ class LiveOperator:
 
     def _event(self, t: float, now) -> None:
         st, tr = int(now[0]), int(now[1])
+        n0 = len(self.events)
         if st != int(self._last[0]):
             self.events.append({"t": round(t, 4), "kind": "state", "code": st,
                                 "text": f"state {STATE_NAMES[st] if 0 <= st < len(STATE_NAMES) else st}"})
@@ -355,25 +473,30 @@ class LiveOperator:
             self.events.append({"t": round(t, 4), "kind": "trip" if tr else "trip cleared", "code": tr,
                                 "text": f"trip {tr}: {TRIP_NAMES.get(tr, '?')}" if tr else "trip cleared"})
         self._last = (float(now[0]), float(now[1]))
+        if self.chan is not None and self.sim is not None and len(self.events) != n0:
+            self.chan.send({"type": "events", "events": self.events})
 
-    def _publish(self, sim) -> None:
-        vals = sim.d.sig[self._ix] * self._scale + self._offset
+    def _publish(self, sim, status: bool = False) -> None:
         self._last_pub_wall = time.perf_counter()
-        with self._lock:
-            self._seq += 1
-            self.history.append((self._seq, sim.t, vals))
-            while self.history and self.history[0][1] < sim.t - HISTORY_S:
-                self.history.popleft()
         self.t = sim.t
+        if self.ring is None:
+            return
+        row = np.empty(1 + self._ix.size)
+        row[0] = sim.t
+        row[1:] = sim.d.sig[self._ix] * self._scale + self._offset
+        self.ring.write(row)
+        self._n_pub += 1
+        if status or self._n_pub % STATUS_EVERY == 0:
+            self.chan.send(self.status_msg())
 
     def _reply(self, mid, ok: bool, message: str, t: float | None = None) -> None:
-        with self._lock:
-            self.replies.append({"type": "reply", "id": mid, "ok": ok, "message": message, "t": t})
+        if self.chan is not None:
+            self.chan.send({"type": "reply", "id": mid, "ok": ok, "message": message, "t": t})
 
-    # ------------------------------------------------------- server side
+    # ------------------------------------------------------- the page's messages
     def submit(self, msg) -> dict:
-        """Validate an operator message (any thread); queue it if it acts on the plant.
-        Returns the immediate reply (``ok`` False with the reason if rejected)."""
+        """Validate an operator message (between two steps); queue it if it acts on the
+        plant.  Returns the immediate reply (``ok`` False with the reason if rejected)."""
         self._msg_id += 1
         mid = msg.get("id", self._msg_id) if isinstance(msg, dict) else self._msg_id
         try:
@@ -385,9 +508,7 @@ class LiveOperator:
             return {"type": "reply", "id": mid, "ok": True, "message": self._pacing(m)}
         if self.status != "running":
             return {"type": "reply", "id": mid, "ok": False, "message": f"the run is {self.status}"}
-        with self._lock:
-            self._pending.append((mid, m))
-        self._wake.set()
+        self._pending.append((mid, m))
         return {"type": "reply", "id": mid, "ok": True, "message": f"{cmd} queued for the next step", "queued": True}
 
     def _pacing(self, m) -> str:
@@ -401,7 +522,6 @@ class LiveOperator:
             self._steps += m.get("n", 1)
         else:
             self.speed = SPEEDS[str(m["value"])]
-        self._wake.set()
         return f"{cmd} {m.get('value', m.get('n', ''))}".strip()
 
     def _check(self, msg) -> dict:
@@ -409,7 +529,7 @@ class LiveOperator:
         if not isinstance(msg, dict):
             raise Rejected(f"expected a JSON object with a 'cmd'; got {type(msg).__name__}")
         cmd = msg.get("cmd")
-        known = (*COMMAND_NAMES, "fault", "wind", "pause", "resume", "step", "speed")
+        known = (*COMMAND_NAMES, "fault", "wind", "yaw", "yaw_auto", "pause", "resume", "step", "speed")
         if cmd not in known:
             raise Rejected(f"cmd: expected one of {', '.join(known)}; got {cmd!r}")
         if cmd in ("pause", "resume", "step", "speed") and self.realtime:
@@ -424,6 +544,14 @@ class LiveOperator:
             self._check_fault(msg.get("fault"))
         if cmd == "wind":
             self._check_wind(msg.get("wind"))
+        if cmd == "yaw":
+            v = msg.get("value")
+            if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v) or not -180 <= v <= 180:
+                raise Rejected(f"yaw: expected value a nacelle yaw target in -180..180 deg; got {v!r}")
+            if self.yaw_kind is None:
+                raise Rejected("yaw: this plant has no nacelle yaw to command")
+        if cmd == "yaw_auto" and self.yaw_kind != "drive":
+            raise Rejected("yaw_auto: this plant has no yaw drive to yaw automatically (start it with --devices)")
         return msg
 
     def _check_fault(self, f) -> None:
@@ -435,7 +563,7 @@ class LiveOperator:
         try:
             fault = Fault(**{**f, "at_s": 0.0})
         except (ValidationError, TypeError) as e:
-            errs = getattr(e, "errors", lambda: [{"msg": str(e)}])()
+            errs = e.errors() if isinstance(e, ValidationError) else [{"msg": str(e)}]
             raise Rejected(f"fault: {errs[0]['msg']}") from None
         try:
             fx = fault_parameters(self._faults + [fault], self.devices)
@@ -464,15 +592,6 @@ class LiveOperator:
         if not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v) or not lo <= v <= hi:
             raise Rejected(f"wind.{key}: expected a number in {lo:g}..{hi:g} m/s; got {v!r}")
 
-    def take(self, since: int) -> tuple[list, list, list, int]:
-        """(samples after sequence ``since``, replies, events) for the server thread."""
-        with self._lock:                        # the newest last: only the new ones are looked at
-            n = min(len(self.history), self._seq - since)
-            new = list(islice(reversed(self.history), n))[::-1] if n > 0 else []
-            replies, self.replies = self.replies, []
-        last = new[-1][0] if new else since
-        return new, replies, list(self.events), last
-
     def status_msg(self) -> dict:
         s = {"type": "status", "status": self.status, "t": self.t, "paused": self.paused,
              "speed": "max" if self.speed is None else self.speed, "realtime": self.realtime,
@@ -494,11 +613,6 @@ class LiveOperator:
             upd["faults"] = tuple(run.faults) + tuple(self._faults)
         if self._commands:
             upd["commands"] = tuple(run.commands) + tuple(self._commands)
-        if self._wind_rows is not None and self.wind_kind == "uniform" and self._wind_replayable \
-                and any(a["action"] == "wind" for a in self.actions):
-            path = (self.out_dir / "operator_wind.wnd").resolve()
-            plantio.write_wnd(path, self._wind_rows)
-            upd["wind"] = run.wind.model_copy(update={"spec": str(path)})
         return run.model_copy(update=upd) if upd else run
 
     def _exact_events(self) -> list[dict]:
@@ -510,19 +624,16 @@ class LiveOperator:
         if data.shape[0] < 2:
             return list(self.events)
         t, st, tr = data[:, 0], data[:, rec.names.index("SupState")], data[:, rec.names.index("SupTrip")]
-        saved, self.events, self._last = self.events, [], (st[0], tr[0])
+        saved, self.events, self._last, chan, self.chan = self.events, [], (st[0], tr[0]), self.chan, None
         for i in np.flatnonzero((np.diff(st) != 0) | (np.diff(tr) != 0)) + 1:
             self._event(float(t[i]), (st[i], tr[i]))
-        exact, self.events = self.events, saved
+        exact, self.events, self.chan = self.events, saved, chan
         return exact
 
     def summary(self, status: str) -> dict:
-        s = {"actions": list(self.actions), "events": self._exact_events(),
-             "replayable": self._wind_replayable,
-             "note": "the actions are in the run's faults, commands and wind: wtsim run --from this file repeats "
-                     "the session" if self._wind_replayable else
-                     "a change of the blade-effective wind (turbulent, sheared or yawed) is not in the run "
-                     "description: wtsim run --from repeats the commands and faults only"}
+        s = {"actions": list(self.actions), "events": self._exact_events(), "replayable": True,
+             "note": "the actions are in the run's faults and commands: wtsim run --from this file repeats "
+                     "the session"}
         try:
             (self.out_dir / "operator_events.json").write_text(json.dumps(s, indent=1) + "\n")
         except OSError:

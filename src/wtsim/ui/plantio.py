@@ -156,13 +156,3 @@ def gust(rows, t: float, rise: float) -> list[tuple[float, ...]]:
         pts.append((t + tau, max(0.0, v)) + now[1:])
     later = [r for r in rows if r[0] > t + GUST_T_S]
     return kept + pts + later
-
-
-def write_wnd(path, rows) -> None:
-    """An InflowWind uniform wind file (:mod:`wtsim.io.wnd`) of the rows, every number
-    exact (``repr``), so that its reading gives these breakpoints back."""
-    lines = ["! wtsim live operator: the hub wind as operated (time, speed, direction, vertical speed,",
-             "! horizontal shear, vertical power-law shear, linear vertical shear, gust speed)"]
-    for r in rows:
-        lines.append(f"{r[0]!r}\t{r[1]!r}\t{math.degrees(r[2])!r}\t0\t0\t0\t0\t0")
-    path.write_text("\n".join(lines) + "\n")

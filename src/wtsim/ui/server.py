@@ -1,4 +1,9 @@
-"""The operator view's web server: a Starlette ASGI app served by uvicorn in its own thread.
+"""The operator view's web server: a Starlette ASGI app served by uvicorn.
+
+The page of a live run is served by a process of its own (:mod:`.remote`, started by
+:class:`UiServer`), which talks to the run through :mod:`.bridge` (a shared-memory ring of
+samples, a socket of JSON lines), so that the web server never takes the stepping
+process's interpreter lock; a finished run's view (:mod:`.view`) is served by a thread.
 
 Routes:
 
@@ -12,8 +17,9 @@ Routes:
   the new samples (``samples``), replies to the page's commands (``reply``), the event
   list when it grew (``events``), and twice a second the run's ``status`` (time, pacing,
   real-time lateness and overruns).  The page sends operator messages as JSON objects
-  (:meth:`wtsim.ui.operator.LiveOperator.submit`); a malformed one is answered with a
-  ``reply`` whose ``ok`` is false, and the run goes on.
+  (:meth:`wtsim.ui.operator.LiveOperator.submit`, which the run applies between two
+  steps); a malformed one is answered with a ``reply`` whose ``ok`` is false, and the run
+  goes on.
 
 The server binds 127.0.0.1 unless ``allow_remote``; bound elsewhere, every command must
 carry the token printed at start (the page takes it from its URL, ``/?token=...``).
@@ -22,8 +28,15 @@ from __future__ import annotations
 
 import asyncio
 import json
+import os
 import secrets
+import select
+import socket
+import subprocess
+import sys
+import tempfile
 import threading
+import time
 from importlib import resources
 from pathlib import Path
 
@@ -95,7 +108,9 @@ def make_app(source, token: str | None = None):
             try:
                 while True:
                     text = await websocket.receive_text()
-                    await websocket.send_text(json.dumps(handle(text)))
+                    answer = handle(text)
+                    if answer is not None:            # None: the run answers between two steps
+                        await websocket.send_text(json.dumps(answer))
             except (WebSocketDisconnect, RuntimeError):
                 state["alive"] = False
 
@@ -140,12 +155,25 @@ def make_app(source, token: str | None = None):
 
 
 class UiServer:
-    """uvicorn serving :func:`make_app` in a daemon thread; ``url`` once started."""
+    """The page's server, ``url`` once started: for a live run (a source with ``connect``,
+    :class:`~wtsim.ui.operator.LiveOperator`) the process :mod:`.remote`, connected to the
+    run by a socket pair; for a finished run uvicorn in a daemon thread."""
 
     def __init__(self, source, host: str = "127.0.0.1", port: int = 8050, allow_remote: bool = False) -> None:
-        import uvicorn
         self.token = secrets.token_urlsafe(12) if allow_remote else None
         self.host = host
+        self.proc = self.server = None
+        if hasattr(source, "connect"):
+            self._start_process(source, host, port)
+        else:
+            self._start_thread(source, host, port)
+
+    def _busy(self, host, port) -> ConfigError:
+        return ConfigError(None, "--ui", f"expected a free address to serve the page; got {host}:{port} "
+                           "(in use, or not an address of this machine)")
+
+    def _start_thread(self, source, host, port) -> None:
+        import uvicorn
         config = uvicorn.Config(make_app(source, self.token), host=host, port=port, log_level="warning",
                                 lifespan="off", ws="websockets-sansio", access_log=False)
         self.server = uvicorn.Server(config)
@@ -156,9 +184,31 @@ class UiServer:
                 break
             self._thread.join(0.05)
         if not self.server.started:
-            raise ConfigError(None, "--ui", f"expected a free address to serve the page; got {host}:{port} "
-                              "(in use, or not an address of this machine)")
+            raise self._busy(host, port)
         self.port = self.server.servers[0].sockets[0].getsockname()[1]
+
+    def _start_process(self, source, host, port) -> None:
+        from wtsim.ui.bridge import LineChannel
+        ours, theirs = socket.socketpair()
+        # the server's own messages (uvicorn's warnings) go to a log file, not the run's terminal
+        self.log = Path(tempfile.gettempdir()) / f"wtsim-ui-{os.getpid()}-{id(self):x}.log"
+        with open(self.log, "wb") as log:
+            self.proc = subprocess.Popen(
+                [sys.executable, "-m", "wtsim.ui.remote", str(theirs.fileno()), host, str(port), self.token or ""],
+                pass_fds=(theirs.fileno(),), stdin=subprocess.DEVNULL, stdout=log, stderr=log)
+        theirs.close()
+        chan = LineChannel(ours, blocking=False)
+        deadline = time.monotonic() + 120.0
+        started = None
+        while started is None:
+            select.select([ours], [], [], 0.1)
+            started = next((m for m in chan.poll() if m.get("type") == "started"), None)
+            if started is None and (chan.closed or self.proc.poll() is not None or time.monotonic() > deadline):
+                self.close()
+                raise self._busy(host, port)
+        self.port = int(started["port"])
+        self.chan = chan
+        source.connect(chan)
 
     @property
     def url(self) -> str:
@@ -166,5 +216,20 @@ class UiServer:
         return f"http://{host}:{self.port}/" + (f"?token={self.token}" if self.token else "")
 
     def close(self) -> None:
+        if self.proc is not None:
+            chan = getattr(self, "chan", None)
+            if chan is not None:
+                chan.close(linger_s=1.0)          # the server process ends when the run's end closes
+            try:
+                self.proc.wait(5.0)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait(5.0)
+            try:
+                if self.log.stat().st_size == 0:
+                    self.log.unlink()
+            except OSError:
+                pass
+            return
         self.server.should_exit = True
         self._thread.join(5.0)

@@ -60,6 +60,11 @@ function setupControls(m) {
   $("btn-gust").onclick = () => send({cmd: "wind", wind: {gust: parseFloat($("wind-gust").value)}});
   $("btn-turb-on").onclick = () => send({cmd: "wind", wind: {turbulence: true}});
   $("btn-turb-off").onclick = () => send({cmd: "wind", wind: {turbulence: false}});
+  $("btn-yaw").onclick = () => send({cmd: "yaw", value: parseFloat($("yaw-target").value)});
+  $("btn-yaw-auto").onclick = () => send({cmd: "yaw_auto"});
+  $("yaw-row").style.display = m.yaw ? "" : "none";
+  $("btn-yaw-auto").style.display = m.yaw === "drive" ? "" : "none";
+  $("yaw-kind").textContent = m.yaw === "drive" ? "(the yaw drives)" : "(no yaw drive: ideal yaw)";
   $("btn-fault").onclick = () => {
     const k = kind.value, f = {kind: k};
     if (k.startsWith("pitch_")) f.blade = parseInt($("fault-blade").value);
