@@ -1,8 +1,9 @@
 """Controllers as FMUs (wtsim.control.fmu): FMI 2.0 and 3.0 co-simulation FMUs of the
 built-in baseline's control law, built here from C (fmu_src/: the law, its FMI 2.0 and
 3.0 interfaces in one shared library, their model descriptions; FMPy's FMI headers; one
-gcc call), in the loop in place of the built-in baseline: the same run to 1e-9.  And the bad FMUs: one line, exit 2; a failing step: the
-run stops as a failing DISCON call stops it, with what it recorded written."""
+gcc call), in the loop in place of the built-in baseline: the same run to 1e-9.  And the bad FMUs: one line, exit 2; a failing step (error
+or fatal): the run stops as a failing DISCON call stops it, with what it recorded written,
+and the FMU is called after it only as the FMI standard allows."""
 from __future__ import annotations
 
 import json
@@ -126,6 +127,21 @@ def test_not_an_fmu(tmp_path):
     assert out.startswith(f"error: {fmu}: expected an FMU with a valid modelDescription.xml"), out
 
 
+def test_a_zip_that_is_no_fmu(fmu_library, tmp_path):
+    """A ZIP archive without a modelDescription.xml, and one whose description is no FMI
+    model description: one line, exit 2, nothing run."""
+    fmu = tmp_path / "plain.fmu"
+    with zipfile.ZipFile(fmu, "w") as z:
+        z.write(fmu_library, "binaries/linux64/wtsim_baseline.so")
+        z.writestr("README.txt", "not an FMU")
+    other = _zip(tmp_path / "other.fmu", "<?xml version='1.0'?><project name='x'/>", fmu_library)
+    for f in (fmu, other):
+        code, out = _cli("--controller", f, "--tmax", "1", "--out", tmp_path / "o")
+        assert code == 2 and len(out.splitlines()) == 1 and "Traceback" not in out, out
+        assert out.startswith(f"error: {f}: expected an FMU with a valid modelDescription.xml"), out
+    assert not (tmp_path / "o" / "wtsim.out").exists()
+
+
 def test_unmapped_torque_output(baseline_fmu, tmp_path):
     """Without the section the FMU's torque output "GenTq" is not found by name."""
     code, out = _cli("--controller", baseline_fmu, "--tmax", "1", "--out", tmp_path / "o")
@@ -158,24 +174,59 @@ def test_bad_mapping_is_one_line_and_exit_2(baseline_fmu, tmp_path, section, nam
     assert "Traceback" not in out and not (tmp_path / "o" / "wtsim.out").exists()
 
 
+@pytest.mark.parametrize("status", ["error", "fatal"])
 @pytest.mark.parametrize("version", ["2", "3"])
-def test_failing_step_stops_the_run_with_what_it_recorded(fmus, tmp_path, version):
-    """doStep returns an error from t = 0.5 s on: the run stops there as a failing DISCON
-    call stops it (exit 1), naming the call, the time and the FMU's message; the outputs
-    up to then are written."""
-    p = _process(tmp_path, MAPPING + "  parameters: {fail_at_s: 0.5}\n")
+def test_failing_step_stops_the_run_with_what_it_recorded(fmus, tmp_path, version, status):
+    """doStep returns an error (or fatal) from t = 0.5 s on: the run stops there as a failing
+    DISCON call stops it (exit 1, one line: the FMU, the FMI call, its status, the time and
+    the FMU's message); the outputs up to then are written."""
+    fatal = "    fail_fatal: 1\n" if status == "fatal" else ""
+    p = _process(tmp_path, MAPPING + "  parameters:\n    fail_at_s: 0.5\n" + fatal)
     out_dir = tmp_path / "o"
     code, out = _cli("--controller", fmus[version], "--turbine", p, "--tmax", "2", "--controller-dt", "0.01",
                      "--out", out_dir, "--no-plot")
     assert code == 1, out
-    last = next(ln for ln in out.splitlines() if ln.startswith("error:"))
-    assert last.startswith("error: run stopped at t = 0.5") and f"FmuError: FMU {fmus[version].name} (FMI " \
-        f"{version}.0 co-simulation): fmi{version}DoStep returned error at t = 0.5 s: fail_at_s = 0.5 s reached " \
-        "at t = 0.5 s" in last, out
+    errors = [ln for ln in out.splitlines() if ln.startswith("error:")]
+    assert len(errors) == 1 and "Traceback" not in out, out
+    assert errors[0] == (f"error: run stopped at t = 0.500 s: FmuError: FMU {fmus[version].name} (FMI {version}.0 "
+                         f"co-simulation): fmi{version}DoStep returned {status} at t = 0.5 s: fail_at_s = 0.5 s "
+                         f"reached at t = 0.5 s (outputs up to there written to {out_dir / 'wtsim.out'})"), out
     s = json.loads((out_dir / "summary.json").read_text())
     assert s["status"] == "failed" and s["sim_time_s"] == pytest.approx(0.5, abs=0.011)
     rows = [ln for ln in (out_dir / "wtsim.out").read_text().splitlines() if ln.strip()[:1].isdigit()]
     assert 45 <= len(rows) <= 52
+
+
+@pytest.mark.parametrize("status", ["error", "fatal"])
+@pytest.mark.parametrize("version", ["2", "3"])
+def test_after_a_failed_call_only_what_fmi_allows(fmus, version, status):
+    """After doStep returned error the FMU is freed without fmiTerminate, after fatal it is
+    neither terminated nor freed (FMI 2.0 2.1.3, FMI 3.0 2.2.3): the test FMU logs any such
+    call, and none is logged.  The error carries the call, the status and the time."""
+    from wtsim.control.fmu import FmuController, FmuError, FmuSection
+    from wtsim.control.interface import N_MEAS
+    from wtsim.model.turbine import load_turbine
+    params = {"fail_at_s": 0.05} | ({"fail_fatal": 1} if status == "fatal" else {})
+    c = FmuController(fmus[version], 0.01, FmuSection(outputs={"gen_torque_demand_n_m": "GenTq"}, parameters=params,
+                                                      baseline_parameters=True),
+                      baseline=load_turbine("nrel5mw").process.baseline_controller)
+    u = np.zeros(N_MEAS)
+    try:
+        c.start(0.0, u)
+        for k in range(1, 5):
+            c.step(0.01 * k, u)
+        with pytest.raises(FmuError) as ei:
+            c.step(0.05, u)
+        e = ei.value
+        assert (e.function, e.status, e.time_s) == (f"fmi{version}DoStep", 3 if status == "error" else 4, 0.05)
+        assert e.message == "fail_at_s = 0.05 s reached at t = 0.05 s"
+        c.finish(0.05, u)
+    finally:
+        c.close()
+    assert c.call_count == 5
+    assert not [m for m in c.messages if "called after" in m], c.messages
+    assert [m for m in c.messages if "not terminated and not freed" in m] == (
+        ["the FMU returned fatal: not terminated and not freed"] if status == "fatal" else [])
 
 
 def test_renamed_inputs_and_a_collective_pitch_output(fmus, fmu_library, tmp_path):
@@ -237,3 +288,51 @@ def test_step_size_not_a_multiple_of_the_base_step(fmus, tmp_path):
                      "--out", tmp_path / "o", "--no-plot")
     assert code == 0, out
     assert json.loads((tmp_path / "o" / "summary.json").read_text())["controller_interval_s"] == pytest.approx(0.01)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("version", ["2", "3"])
+def test_fmu_killed_and_resumed_equals_the_uninterrupted_run(fmus, tmp_path, version):
+    """``--checkpoint-every`` with an FMU that declares it can save its state: the FMU's
+    serialized state (FMI get/serialize FMU state) goes into the checkpoint; the run killed
+    (SIGKILL) after its checkpoint at 4 s and resumed (the state deserialized and set) gives
+    the uninterrupted run's wtsim.out, every line."""
+    from tests.sim.test_checkpoint import _kill_after_checkpoint
+    from wtsim.io.checkpoint import read_checkpoint_meta
+    p = _process(tmp_path, MAPPING)
+    args = ["run", "--controller", str(fmus[version]), "--turbine", str(p), "--tmax", "8", "--wind",
+            "step:9,15@3", "--no-plot", "--realtime", "--speed", "6"]
+    killed = tmp_path / "killed"
+    t_ck = _kill_after_checkpoint(args + ["--checkpoint-every", "2"], killed, 3.5)
+    assert round(t_ck, 6) in (4.0, 6.0)             # the first past 3.5 s (the next, on a busy machine)
+    meta, arrays = read_checkpoint_meta(killed / "checkpoint" / "checkpoint.npz")
+    assert arrays["fmu_state"].size > 100 and meta["fmu"]["call_count"] == round(t_ck / 0.02)  # 0.02 s steps
+    assert not (killed / "summary.json").exists()
+    code, out = _cli("--resume", killed)
+    assert code == 0, out
+    code, out = _cli(*args[1:], "--out", tmp_path / "ref")
+    assert code == 0, out
+    joined = (killed / "wtsim.out").read_text().splitlines()
+    ref = (tmp_path / "ref" / "wtsim.out").read_text().splitlines()
+    assert len(joined) == len(ref) == 8 + 800
+    assert joined == ref
+    s = json.loads((killed / "summary.json").read_text())
+    assert s["status"] == "completed" and s["checkpoint"]["resumed_from_s"] == pytest.approx(t_ck)
+
+
+@pytest.mark.parametrize("version", ["2", "3"])
+def test_checkpoints_of_an_fmu_that_cannot_save_its_state_are_refused(fmu_library, tmp_path, version):
+    """An FMU whose model description declares no state capability: --checkpoint-every is
+    one line and exit 2 at the start, nothing run."""
+    import fmpy
+    s = "s" if version == "2" else "S"
+    xml = (SRC / f"modelDescription{version}.xml").read_text().replace(
+        f'canGetAndSetFMU{s}tate="true"', f'canGetAndSetFMU{s}tate="false"')
+    fmu = _zip(tmp_path / "nostate.fmu", xml, fmu_library,
+               platform=fmpy.platform if version == "2" else fmpy.platform_tuple)
+    code, out = _cli("--controller", fmu, "--turbine", _process(tmp_path, MAPPING), "--tmax", "5",
+                     "--checkpoint-every", "1", "--out", tmp_path / "o")
+    assert code == 2 and out == (f"error: --checkpoint-every: controller: the FMU cannot save its state: expected "
+                                 f"an FMU declaring canGetAndSetFMU{s}tate and canSerializeFMU{s}tate; got "
+                                 f"{str(fmu)!r}"), out
+    assert not (tmp_path / "o" / "wtsim.out").exists()

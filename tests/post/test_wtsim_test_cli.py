@@ -1,10 +1,12 @@
 """``wtsim test``: exit codes 0 / 1 / 2, the verdict table, the JUnit XML's structure
-(parsed back with xml.etree) and the HTML report with its failure plot."""
+(parsed back with xml.etree, and validated against the JUnit schemas of
+tests/post/junit_schema.py) and the HTML report with its failure plot."""
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 
 import pytest
+from junit_schema import assert_valid_junit
 from typer.testing import CliRunner
 
 from wtsim.cli import app
@@ -55,6 +57,7 @@ def test_pass_fail_junit_and_html(tmp_path):
     r = CliRunner().invoke(app, ["test", str(ok), str(bad), "--out", str(out), "--junit", str(junit)])
     assert r.exit_code == 1, r.output
     assert "7 checks in 2 scenarios: 5 passed, 2 failed, 0 errors" in r.output
+    assert_valid_junit(junit)                                       # the schemas CI servers read
     root = ET.parse(junit).getroot()
     assert root.tag == "testsuites"
     assert (root.get("tests"), root.get("failures"), root.get("errors")) == ("7", "2", "0")

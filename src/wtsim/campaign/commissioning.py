@@ -31,8 +31,13 @@ Scenarios (each tens of seconds to two minutes of simulated time):
 * generator-speed sensor stuck and noisy, pitch-angle sensor offset: speed below n_max
   (stuck), no trip and rated power held within 5 % (noise, offset);
 * device faults (devices): gearbox oil pump failure (the low-oil-pressure trip, parked),
-  HSS brake failure during a normal stop (the rotor slowed by pitch alone), yaw brake
-  failure (no trip, misalignment held).
+  HSS brake failure during a normal stop (the rotor, turning either way, below the brake
+  speed by pitch alone), yaw brake failure (a 20 deg misalignment recovered without the
+  brakes, no trip).  Each brake scenario also checks that the failed brake gave no torque
+  (HSSBrTq, YawBrTq 0 from 1 s after the fault), so that it tests what it says.  The plant
+  has no aerodynamic yaw moment yet (devices/yaw.py: ``yaw_load_torque_n_m`` 0), so a nacelle
+  drifting without its yaw brakes cannot be tested: the yaw brake check is that the yaw
+  system works without them.
 
 References: IEC 61400-1 ed. 3 (2005) sections 3.30, 6.3.2.2, 7.4; the report's chapter 6
 (supervisory control); control/supervisor.py and control/protection.py for the states
@@ -217,13 +222,21 @@ def commissioning_cases(turbine_name: str, controller: str, turbine=None) -> lis
                      "abs(YawMis) < 5 within 100 s",
                      "no trip",
                  ], yaw_error_deg=20.0, **dev),
-            case("yaw_brake_failure", f"yaw brakes fail at {u_part:g} m/s", 60, u_part, [
-                "no trip",
-                "max(abs(YawMis)) < 10",
-            ], faults=[{"kind": "brake_failure", "at_s": 5.0, "device": "yaw_brake"}], **dev),
+            # the brakes fail before the yaw system starts to align the nacelle: it must align
+            # without them; the last check proves they gave no torque (the scenario is what it says)
+            case("yaw_brake_failure", f"yaw brakes fail at {u_part:g} m/s, then a 20 deg misalignment is "
+                 "recovered without them", 120, u_part, [
+                     "no trip",
+                     "abs(YawMis) < 5 within 100 s",
+                     "max(abs(YawBrTq)) <= 0 within 1 s after fault",
+                 ], yaw_error_deg=20.0, faults=[{"kind": "brake_failure", "at_s": 5.0, "device": "yaw_brake"}],
+                 **dev),
+            # the rotor, turning either way, below the brake speed by pitch alone; the last check
+            # proves the brake gave no torque
             case("hss_brake_failure_stop", f"HSS brake fails, then a normal stop at {u_part:g} m/s", 100, u_part, [
                 "no trip",
-                f"max(GenSpeed) < {brake:g} * rated(GenSpeed) within 70 s after command",
+                f"max(abs(GenSpeed)) < {brake:g} * rated(GenSpeed) within 70 s after command",
+                "max(abs(HSSBrTq)) <= 0 within 1 s after fault",
             ], faults=[{"kind": "brake_failure", "at_s": 5.0, "device": "hss_brake"}],
                 commands=[{"at_s": 10.0, "command": "normal_stop"}], **dev),
         ]

@@ -30,8 +30,9 @@ Every FMI call goes through one checked call, :meth:`FmuController._call` (as FM
 function, the status, the time and the FMU's last logged message; warnings are kept in
 ``messages``.  A bad FMU (missing file, not co-simulation, FMI 1.0, a mapped variable it
 lacks, a failing instantiation or initialisation) is a :class:`~wtsim.errors.ConfigError`
-(one line, exit 2); a failing step stops the run as a failing DISCON call does, with what
-was recorded written.
+(one line, exit 2); a failing step stops the run as a failing DISCON call does (exit 1, one
+line naming the FMU, the FMI call, its status and the time), with what was recorded written;
+the FMU is then only freed (after error) or left alone (after fatal), as the FMI standard asks.
 """
 from __future__ import annotations
 
@@ -160,6 +161,7 @@ class FmuController:
         self._comp = None
         self._unzip: Path | None = None
         self._started = self._terminated = self._closed = False
+        self._failed = 0                  # the worst status an FMI call returned (3 error, 4 fatal)
         md = read_fmu(self.path) if md is None else md
         self.md = md
         self.version = md.fmiVersion[0]                  # "2" or "3"
@@ -291,6 +293,7 @@ class FmuController:
             res = getattr(self._fmu, fname)(*args)
         except FMICallException as e:
             status = int(e.status)
+            self._failed = max(self._failed, status)
             label = _STATUS[status] if 0 <= status < len(_STATUS) else "illegal status"
             msg = self._log[-1] if self._log else ""
             when = f" at t = {self._t:.6g} s" if self._started else ""
@@ -432,20 +435,26 @@ class FmuController:
 
     def finish(self, t: float | None = None, meas: np.ndarray | None = None) -> None:
         """Terminate the FMU (once)."""
-        if self._comp is None or self._terminated or self._closed:
-            return
+        if self._comp is None or self._terminated or self._closed or self._failed >= 3:
+            return                                # after error or fatal: no fmiTerminate (see close)
         self._terminated = True
         self._call("fmi2Terminate" if self.version == "2" else "fmi3Terminate", self._comp)
 
     def close(self) -> None:
         """Terminate if still due (a failure is kept in ``messages``), free the instance,
-        unload the library and delete the extracted files."""
+        unload the library and delete the extracted files.  After a call returned error the
+        instance is freed without terminating it, after fatal it is neither terminated nor
+        freed: what the FMI standard allows then (FMI 2.0 2.1.3, FMI 3.0 2.2.3)."""
         if self._closed:
             return
         self._closed = True
         try:
+            if self._comp is not None and self._failed >= 4:
+                # fatal: no further call of any function of any instance (FMI 2.0 2.1.3, FMI 3.0 2.2.3)
+                self._note("the FMU returned fatal: not terminated and not freed")
+                self._comp = None
             if self._comp is not None:
-                if not self._terminated:
+                if not self._terminated and self._failed < 3:     # after error: free it only (FMI 2.0 2.1.3)
                     self._terminated = True
                     try:
                         self._call("fmi2Terminate" if self.version == "2" else "fmi3Terminate", self._comp)

@@ -27,6 +27,7 @@ import io
 import json
 import math
 import os
+import re
 import socket
 import time
 import xml.etree.ElementTree as ET
@@ -233,6 +234,16 @@ def counts(results) -> dict:
     return {"tests": n, "failures": failures, "errors": errors}
 
 
+#: characters XML 1.0 does not allow (section 2.2): C0 controls but tab, LF and CR, surrogates, U+FFFE/F
+_XML_ILLEGAL = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ud800-\udfff\ufffe\uffff]")
+
+
+def _xml_safe(text: str) -> str:
+    """``text`` with the characters XML 1.0 cannot carry written as ``\\xNN`` / ``\\uNNNN``."""
+    return _XML_ILLEGAL.sub(lambda m: f"\\x{ord(m.group()):02x}" if ord(m.group()) < 256
+                            else f"\\u{ord(m.group()):04x}", text)
+
+
 def write_junit(results, path: Path) -> Path:
     """JUnit XML (testsuites / testsuite per scenario / testcase per check)."""
     total = counts(results)
@@ -259,6 +270,10 @@ def write_junit(results, path: Path) -> Path:
                                   f"{v.limit})", type="RequirementFailed")
                 f.text = (f"{v.check}\nmeasured: {_fmt(v.measured)}\nlimit: {v.limit}\n"
                           f"at t = {_fmt(v.at_s)} s\n{v.message}\nrun: {r.out_dir}")
+    for el in root.iter():                  # a run's error text may carry control characters
+        el.attrib.update({k: _xml_safe(v) for k, v in el.attrib.items()})
+        if el.text:
+            el.text = _xml_safe(el.text)
     ET.indent(root)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

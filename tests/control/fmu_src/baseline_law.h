@@ -10,10 +10,11 @@
 #include <math.h>
 #include <stdio.h>
 
-/* parameters: value references 0..N_PAR-1, in BaselineParams' order, then fail_at_s */
+/* parameters: value references 0..N_PAR-1, in BaselineParams' order, then fail_at_s and
+ * fail_fatal (the test of a failing FMU) */
 enum {
     P_CORNER, P_KP, P_KI, P_KK, P_REF, P_PMIN, P_PMAX, P_PRATE, P_VS_RT, P_VS_PWR, P_VS_MAX,
-    P_K2, P_VS_CI, P_VS_R2, P_SLIP, P_VS_RATE, P_R3MP, P_FAIL_AT, N_PAR
+    P_K2, P_VS_CI, P_VS_R2, P_SLIP, P_VS_RATE, P_R3MP, P_FAIL_AT, P_FAIL_FATAL, N_PAR
 };
 /* inputs: value references VR_IN + i */
 enum { I_GEN_SPEED, I_PITCH1, I_PITCH2, I_PITCH3, I_GEN_TORQUE, N_IN };
@@ -34,7 +35,7 @@ typedef struct {
 
 static const double LAW_DEFAULTS[N_PAR] = {
     1.570796, 1.0, 1.0, 1.0, 1.0, 0.0, 1.570796, 0.1, 1.0, 1.0, 1.0,
-    1.0, 0.5, 0.75, 10.0, 1.0, 0.01745, 0.0};
+    1.0, 0.5, 0.75, 10.0, 1.0, 0.01745, 0.0, 0.0};
 
 static void law_reset(Law *L) {
     int i;
@@ -55,7 +56,7 @@ static int law_init(Law *L) {
         "corner_freq_rad_s", "pc_kp_s", "pc_ki", "pc_kk_rad", "pc_ref_speed_rad_s", "pc_min_pitch_rad",
         "pc_max_pitch_rad", "pc_max_rate_rad_s", "vs_rated_gen_speed_rad_s", "vs_rated_power_w",
         "vs_max_torque_n_m", "vs_rgn2_k", "vs_cut_in_speed_rad_s", "vs_rgn2_speed_rad_s", "vs_slip_pc",
-        "vs_max_rate_n_m_s", "vs_rgn3_min_pitch_rad", "fail_at_s"};
+        "vs_max_rate_n_m_s", "vs_rgn3_min_pitch_rad", "fail_at_s", "fail_fatal"};
     const double *p = L->p;
     size_t i;
     for (i = 0; i < sizeof positive / sizeof positive[0]; i++) {
@@ -82,7 +83,8 @@ static double clip(double v, double lo, double hi) {
     return (hi < m) ? hi : m;
 }
 
-/* one controller sample at time t over the interval dt; 0 when fine */
+/* one controller sample at time t over the interval dt; 0 when fine, 1 for an error, 2 for a
+ * fatal error (from fail_at_s on: fatal if fail_fatal is not 0) */
 static int law_step(Law *L, double t, double dt) {
     const double *p = L->p;
     const double fc = p[P_CORNER], kp = p[P_KP], ki = p[P_KI], kk = p[P_KK], ref = p[P_REF];
@@ -95,7 +97,7 @@ static int law_step(Law *L, double t, double dt) {
     int b;
     if (p[P_FAIL_AT] > 0.0 && t >= p[P_FAIL_AT]) {
         snprintf(L->msg, sizeof L->msg, "fail_at_s = %g s reached at t = %g s", p[P_FAIL_AT], t);
-        return 1;
+        return p[P_FAIL_FATAL] != 0.0 ? 2 : 1;
     }
     if (!L->initialised) {
         double pit0, gk0;

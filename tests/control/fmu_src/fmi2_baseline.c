@@ -1,13 +1,13 @@
 /* FMI 2.0 co-simulation interface of the baseline control law (baseline_law.h).
  * Variables: see modelDescription2.xml (value references 0.. parameters, 100.. inputs,
- * 200.. outputs).  The FMU state cannot be saved; directional and input/output
- * derivatives are not provided (the model description says so). */
+ * 200.. outputs).  The FMU state can be got, set and serialized (a checkpoint of the run);
+ * directional and input/output derivatives are not provided (the model description says so). */
 #include <stdlib.h>
 #include <string.h>
 #include "fmi2Functions.h"
 #include "baseline_law.h"
 
-typedef enum { ST_INSTANTIATED, ST_INIT, ST_STEP, ST_TERMINATED, ST_ERROR } State;
+typedef enum { ST_INSTANTIATED, ST_INIT, ST_STEP, ST_TERMINATED, ST_ERROR, ST_FATAL } State;
 
 typedef struct {
     Law law;
@@ -19,7 +19,7 @@ typedef struct {
 
 static fmi2Status fail(Inst *m, fmi2Status status, const char *what) {
     if (m->cb.logger) m->cb.logger(m->cb.componentEnvironment, m->name, status, "logStatusError", "%s", what);
-    if (status >= fmi2Error) m->state = ST_ERROR;
+    if (status >= fmi2Error) m->state = status == fmi2Fatal ? ST_FATAL : ST_ERROR;
     return status;
 }
 
@@ -46,7 +46,17 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, f
     return m;
 }
 
-void fmi2FreeInstance(fmi2Component c) { free(c); }
+/* FMI 2.0 (2.1.3): after fmi2Error only fmi2FreeInstance, fmi2Reset (or fmi2SetFMUstate) may be
+ * called, after fmi2Fatal no function at all: a call the host should not make is logged (and the
+ * instance after fatal not freed) so that the test sees it */
+void fmi2FreeInstance(fmi2Component c) {
+    Inst *m = (Inst *)c;
+    if (m->state == ST_FATAL) {
+        fail(m, fmi2Fatal, "fmi2FreeInstance: called after fmi2Fatal");
+        return;
+    }
+    free(c);
+}
 
 fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tolDef, fmi2Real tol, fmi2Real start,
                                fmi2Boolean stopDef, fmi2Real stop) {
@@ -69,6 +79,9 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
 }
 
 fmi2Status fmi2Terminate(fmi2Component c) {
+    if (((Inst *)c)->state >= ST_ERROR)
+        return fail((Inst *)c, ((Inst *)c)->state == ST_FATAL ? fmi2Fatal : fmi2Error,
+                    "fmi2Terminate: called after fmi2Error or fmi2Fatal");
     ((Inst *)c)->state = ST_TERMINATED;
     return fmi2OK;
 }
@@ -133,25 +146,51 @@ fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t 
     (void)vr; (void)v; return none((Inst *)c, n, "no String variables");
 }
 
-/* canGetAndSetFMUstate="false", canSerializeFMUstate="false", no derivatives */
+/* The FMU state (canGetAndSetFMUstate, canSerializeFMUstate; a model description may
+ * declare them false, then the host does not call these): a copy of the law, the mode and
+ * the time; serialized as a tagged copy of those bytes. */
+#define SNAP_TAG 0x77747332u   /* "wts2" */
+typedef struct { unsigned tag; Law law; State state; double time; } Snap;
+
 fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s) {
-    (void)s; return fail((Inst *)c, fmi2Error, "FMU state not supported");
+    Inst *m = (Inst *)c;
+    Snap *p = *s ? (Snap *)*s : (Snap *)calloc(1, sizeof(Snap));
+    if (!p) return fail(m, fmi2Error, "fmi2GetFMUstate: out of memory");
+    p->tag = SNAP_TAG; p->law = m->law; p->state = m->state; p->time = m->time;
+    *s = p;
+    return fmi2OK;
 }
 fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s) {
-    (void)s; return fail((Inst *)c, fmi2Error, "FMU state not supported");
+    Inst *m = (Inst *)c;
+    const Snap *p = (const Snap *)s;
+    if (!p || p->tag != SNAP_TAG) return fail(m, fmi2Error, "fmi2SetFMUstate: not a state of this FMU");
+    m->law = p->law; m->state = p->state; m->time = p->time;
+    return fmi2OK;
 }
 fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s) {
-    (void)s; return fail((Inst *)c, fmi2Error, "FMU state not supported");
+    (void)c;
+    if (s && *s) { free(*s); *s = NULL; }
+    return fmi2OK;
 }
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate s, size_t *n) {
-    (void)s; (void)n; return fail((Inst *)c, fmi2Error, "FMU state not supported");
+    (void)c; (void)s; *n = sizeof(Snap); return fmi2OK;
 }
 fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fmi2Byte b[], size_t n) {
-    (void)s; (void)b; (void)n; return fail((Inst *)c, fmi2Error, "FMU state not supported");
+    if (!s || n != sizeof(Snap)) return fail((Inst *)c, fmi2Error, "fmi2SerializeFMUstate: wrong size");
+    memcpy(b, s, sizeof(Snap));
+    return fmi2OK;
 }
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b[], size_t n, fmi2FMUstate *s) {
-    (void)s; (void)b; (void)n; return fail((Inst *)c, fmi2Error, "FMU state not supported");
+    Snap *p;
+    if (n != sizeof(Snap) || ((const Snap *)(const void *)b)->tag != SNAP_TAG)
+        return fail((Inst *)c, fmi2Error, "fmi2DeSerializeFMUstate: not a serialized state of this FMU");
+    p = *s ? (Snap *)*s : (Snap *)calloc(1, sizeof(Snap));
+    if (!p) return fail((Inst *)c, fmi2Error, "fmi2DeSerializeFMUstate: out of memory");
+    memcpy(p, b, sizeof(Snap));
+    *s = p;
+    return fmi2OK;
 }
+/* no derivatives */
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference u[], size_t nu,
                                         const fmi2ValueReference z[], size_t nz, const fmi2Real du[],
                                         fmi2Real dz[]) {
@@ -174,7 +213,11 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean noSet
     (void)noSetPrior;
     if (m->state != ST_STEP) return fail(m, fmi2Error, "fmi2DoStep: not in step mode");
     if (!(h > 0.0)) return fail(m, fmi2Error, "fmi2DoStep: step size must be > 0");
-    if (law_step(&m->law, t, h)) return fail(m, fmi2Error, m->law.msg);
+    switch (law_step(&m->law, t, h)) {
+    case 0: break;
+    case 1: return fail(m, fmi2Error, m->law.msg);
+    default: return fail(m, fmi2Fatal, m->law.msg);
+    }
     m->time = t + h;
     return fmi2OK;
 }

@@ -1,15 +1,15 @@
 /* FMI 3.0 co-simulation interface of the baseline control law (baseline_law.h): the same
  * law and variables as fmi2_baseline.c (see modelDescription3.xml).  Built into the same
  * shared library (the two interfaces' functions are named apart, fmi2* and fmi3*).
- * Model exchange, scheduled execution, FMU state, clocks, derivatives and the variable
- * types other than Float64 are not provided: those functions log and return fmi3Error
+ * The FMU state can be got, set and serialized.  Model exchange, scheduled execution, clocks,
+ * derivatives and the variable types other than Float64 are not provided: those functions log and return fmi3Error
  * (the model description declares none of them). */
 #include <stdlib.h>
 #include <string.h>
 #include "fmi3Functions.h"
 #include "baseline_law.h"
 
-typedef enum { ST_INSTANTIATED, ST_INIT, ST_STEP, ST_TERMINATED, ST_ERROR } State;
+typedef enum { ST_INSTANTIATED, ST_INIT, ST_STEP, ST_TERMINATED, ST_ERROR, ST_FATAL } State;
 
 typedef struct {
     Law law;
@@ -21,7 +21,7 @@ typedef struct {
 
 static fmi3Status fail(Inst *m, fmi3Status status, const char *what) {
     if (m->log) m->log(m->env, status, "logStatusError", what);
-    if (status >= fmi3Error) m->state = ST_ERROR;
+    if (status >= fmi3Error) m->state = status == fmi3Fatal ? ST_FATAL : ST_ERROR;
     return status;
 }
 
@@ -89,7 +89,17 @@ fmi3Instance fmi3InstantiateScheduledExecution(fmi3String instanceName, fmi3Stri
     return NULL;
 }
 
-void fmi3FreeInstance(fmi3Instance instance) { free(instance); }
+/* FMI 3.0 (2.2.3): after fmi3Error only fmi3FreeInstance, fmi3Reset (or fmi3SetFMUState) may be
+ * called, after fmi3Fatal no function at all: a call the host should not make is logged (and the
+ * instance after fatal not freed) so that the test sees it */
+void fmi3FreeInstance(fmi3Instance instance) {
+    Inst *m = (Inst *)instance;
+    if (m->state == ST_FATAL) {
+        fail(m, fmi3Fatal, "fmi3FreeInstance: called after fmi3Fatal");
+        return;
+    }
+    free(instance);
+}
 
 fmi3Status fmi3EnterInitializationMode(fmi3Instance instance, fmi3Boolean toleranceDefined, fmi3Float64 tolerance,
                                        fmi3Float64 startTime, fmi3Boolean stopTimeDefined, fmi3Float64 stopTime) {
@@ -114,7 +124,10 @@ fmi3Status fmi3EnterStepMode(fmi3Instance instance) {
 }
 
 fmi3Status fmi3Terminate(fmi3Instance instance) {
-    ((Inst *)instance)->state = ST_TERMINATED;
+    Inst *m = (Inst *)instance;
+    if (m->state >= ST_ERROR)
+        return fail(m, m->state == ST_FATAL ? fmi3Fatal : fmi3Error, "fmi3Terminate: called after fmi3Error or fmi3Fatal");
+    m->state = ST_TERMINATED;
     return fmi3OK;
 }
 
@@ -172,7 +185,11 @@ fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 currentCommunicationPoi
     *lastSuccessfulTime = m->time;
     if (m->state != ST_STEP) return fail(m, fmi3Error, "fmi3DoStep: not in step mode");
     if (!(communicationStepSize > 0.0)) return fail(m, fmi3Error, "fmi3DoStep: step size must be > 0");
-    if (law_step(&m->law, currentCommunicationPoint, communicationStepSize)) return fail(m, fmi3Error, m->law.msg);
+    switch (law_step(&m->law, currentCommunicationPoint, communicationStepSize)) {
+    case 0: break;
+    case 1: return fail(m, fmi3Error, m->law.msg);
+    default: return fail(m, fmi3Fatal, m->law.msg);
+    }
     m->time = currentCommunicationPoint + communicationStepSize;
     *lastSuccessfulTime = m->time;
     return fmi3OK;
@@ -266,23 +283,48 @@ fmi3Status fmi3GetNumberOfVariableDependencies(fmi3Instance instance, fmi3ValueR
 fmi3Status fmi3GetVariableDependencies(fmi3Instance instance, fmi3ValueReference dependent, size_t elementIndicesOfDependent[], fmi3ValueReference independents[], size_t elementIndicesOfIndependents[], fmi3DependencyKind dependencyKinds[], size_t nDependencies) {
     return unsupported(instance, "fmi3GetVariableDependencies");
 }
+/* The FMU state (canGetAndSetFMUState, canSerializeFMUState): a copy of the law, the mode
+ * and the time; serialized as a tagged copy of those bytes. */
+#define SNAP_TAG 0x77747333u   /* "wts3" */
+typedef struct { unsigned tag; Law law; State state; double time; } Snap;
+
 fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState* FMUState) {
-    return unsupported(instance, "fmi3GetFMUState");
+    Inst *m = (Inst *)instance;
+    Snap *p = *FMUState ? (Snap *)*FMUState : (Snap *)calloc(1, sizeof(Snap));
+    if (!p) return fail(m, fmi3Error, "fmi3GetFMUState: out of memory");
+    p->tag = SNAP_TAG; p->law = m->law; p->state = m->state; p->time = m->time;
+    *FMUState = p;
+    return fmi3OK;
 }
 fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState) {
-    return unsupported(instance, "fmi3SetFMUState");
+    Inst *m = (Inst *)instance;
+    const Snap *p = (const Snap *)FMUState;
+    if (!p || p->tag != SNAP_TAG) return fail(m, fmi3Error, "fmi3SetFMUState: not a state of this FMU");
+    m->law = p->law; m->state = p->state; m->time = p->time;
+    return fmi3OK;
 }
 fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState* FMUState) {
-    return unsupported(instance, "fmi3FreeFMUState");
+    (void)instance;
+    if (FMUState && *FMUState) { free(*FMUState); *FMUState = NULL; }
+    return fmi3OK;
 }
 fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUState, size_t* size) {
-    return unsupported(instance, "fmi3SerializedFMUStateSize");
+    (void)instance; (void)FMUState; *size = sizeof(Snap); return fmi3OK;
 }
 fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState, fmi3Byte serializedState[], size_t size) {
-    return unsupported(instance, "fmi3SerializeFMUState");
+    if (!FMUState || size != sizeof(Snap)) return fail((Inst *)instance, fmi3Error, "fmi3SerializeFMUState: wrong size");
+    memcpy(serializedState, FMUState, sizeof(Snap));
+    return fmi3OK;
 }
 fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3Byte serializedState[], size_t size, fmi3FMUState* FMUState) {
-    return unsupported(instance, "fmi3DeserializeFMUState");
+    Snap *p;
+    if (size != sizeof(Snap) || ((const Snap *)(const void *)serializedState)->tag != SNAP_TAG)
+        return fail((Inst *)instance, fmi3Error, "fmi3DeserializeFMUState: not a serialized state of this FMU");
+    p = *FMUState ? (Snap *)*FMUState : (Snap *)calloc(1, sizeof(Snap));
+    if (!p) return fail((Inst *)instance, fmi3Error, "fmi3DeserializeFMUState: out of memory");
+    memcpy(p, serializedState, sizeof(Snap));
+    *FMUState = p;
+    return fmi3OK;
 }
 fmi3Status fmi3GetDirectionalDerivative(fmi3Instance instance, const fmi3ValueReference unknowns[], size_t nUnknowns, const fmi3ValueReference knowns[], size_t nKnowns, const fmi3Float64 seed[], size_t nSeed, fmi3Float64 sensitivity[], size_t nSensitivity) {
     return unsupported(instance, "fmi3GetDirectionalDerivative");

@@ -6,7 +6,7 @@
     description="NREL 5-MW baseline torque and collective-pitch controller (Jonkman et al. 2009, ch. 7)"
     generationTool="wtsim test suite" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="wtsim_baseline" canHandleVariableCommunicationStepSize="true"
-      canGetAndSetFMUstate="false" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
+      canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <DefaultExperiment startTime="0.0" stepSize="0.02"/>
   <ModelVariables>
     <ScalarVariable name="corner_freq_rad_s" valueReference="0" causality="parameter" variability="fixed" initial="exact" description="BaselineParams.corner_freq_rad_s">
@@ -97,6 +97,9 @@
       <Real start="1.0"/>
     </ScalarVariable>
     <ScalarVariable name="shaft_brake" valueReference="206" causality="output" variability="discrete" initial="exact">
+      <Real start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="fail_fatal" valueReference="18" causality="parameter" variability="fixed" initial="exact" description="the failure from fail_at_s on is fmi2Fatal, not fmi2Error (test of a failing FMU); 0: error">
       <Real start="0.0"/>
     </ScalarVariable>
   </ModelVariables>

@@ -5,7 +5,7 @@
     description="NREL 5-MW baseline torque and collective-pitch controller (Jonkman et al. 2009, ch. 7)"
     generationTool="wtsim test suite" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="wtsim_baseline" canHandleVariableCommunicationStepSize="true"
-      canGetAndSetFMUState="false" canSerializeFMUState="false" providesDirectionalDerivatives="false"/>
+      canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false"/>
   <DefaultExperiment startTime="0.0" stepSize="0.02"/>
   <ModelVariables>
     <Float64 name="time" valueReference="999" causality="independent" variability="continuous"/>
@@ -39,6 +39,7 @@
     <Float64 name="yaw_rate_demand_rad_s" valueReference="204" causality="output" variability="discrete" initial="exact" start="0.0"/>
     <Float64 name="gen_contactor" valueReference="205" causality="output" variability="discrete" initial="exact" start="1.0"/>
     <Float64 name="shaft_brake" valueReference="206" causality="output" variability="discrete" initial="exact" start="0.0"/>
+    <Float64 name="fail_fatal" valueReference="18" causality="parameter" variability="fixed" initial="exact" description="the failure from fail_at_s on is fmi3Fatal, not fmi3Error (test of a failing FMU); 0: error" start="0.0"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="200"/>
