@@ -25,6 +25,10 @@ Scenarios (each tens of seconds to two minutes of simulated time):
   speed below n_max; through the dip, production without a trip;
 * cut-out wind and restart: the high-wind stop, standby, production again once the wind
   has fallen (supervisor hysteresis), the speed below the overspeed trip level throughout;
+  standby in time is the filtered wind's crossing and the ramp to feather at the normal
+  stop's rate, production again the filtered wind's fall and the ramp from feather at the
+  start-up rate (the rotor idles in standby: 10 s for the hand-over), each at least the
+  former fixed windows;
 * extreme operating gust at rated wind (EOG, IEC 61400-1 6.3.2.2, as in DLC 2.3 without the
   grid loss): no trip, the speed below the trip level less 5 % of rated;
 * yaw misalignment recovery (devices): the misalignment below 5 deg within 100 s;
@@ -121,9 +125,11 @@ def commissioning_cases(turbine_name: str, controller: str, turbine=None) -> lis
     # full-load wind, below cut-out minus the restart hysteresis, until it restarts
     tau = sup.wind_filter_s
     co = op.cut_out_wind_m_s
-    t_down = _r(max(50.0, 1.7 * tau))
+    ramp_down = 10.0 * math.ceil((0.7 * tau + sup.feather_deg / sup.normal_stop_rate_deg_s) / 10.0 - 1e-9)
+    t_down = _r(max(50.0, 1.7 * tau, ramp_down))
+    ramp_up = 10.0 * math.ceil(sup.feather_deg / sup.startup_rate_deg_s / 10.0 - 1e-9) + 10.0
     t_restart = _r(tau * math.log(max(co + 1.5 - u_above, 1.0) / max(co - sup.restart_hysteresis_m_s - u_above,
-                                                                     0.5)) + 60.0)
+                                                                     0.5)) + max(60.0, ramp_up))
 
     def case(name, desc, duration, wind, expect, yaw_error_deg=None, **kw):
         sc = {"description": desc, **base, "duration_s": float(duration), "wind": {"spec": str(wind)}}
