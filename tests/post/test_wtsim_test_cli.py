@@ -132,6 +132,15 @@ def test_suite_files_parse_and_carry_rated_winds(turbine, tmp_path):
     window = float(re.search(r"within (\S+) s", check).group(1))
     assert window == START_WINDOW_MIN_S or ramp + START_ALLOWANCE_S <= window < ramp + START_ALLOWANCE_S + 10
     assert runs["startup_rated_wind"].duration_s == window + 20
-    assert all(r.duration_s <= 300 for r in runs.values())
+    # the cut-out case's windows: the wind filter's crossing and the ramp to feather at the normal
+    # stop's rate (standby), the ramp from feather at the start-up rate (restart), or the least
+    co = [e for e in runs["cut_out_and_restart"].expect if " within " in e]
+    standby = float(re.search(r"within (\S+) s", co[1]).group(1))
+    restart = float(re.search(r"within (\S+) s", co[2]).group(1))
+    assert standby >= max(45.0, 0.7 * sup.wind_filter_s + sup.feather_deg / sup.normal_stop_rate_deg_s - 5.0)
+    assert restart >= max(60.0, ramp + 10.0)
+    if turbine == "nrel5mw":
+        assert (standby, restart) == (46.0, 77.2)        # the fixed windows, unchanged by the ramps
+    assert all(r.duration_s <= 400 for r in runs.values())
     assert runs["yaw_misalignment_recovery"].devices and runs["yaw_misalignment_recovery"].wind.yaw_error_deg == 20
     assert "# wtsim commissioning suite" in paths[0].read_text()
