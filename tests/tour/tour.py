@@ -74,6 +74,8 @@ def _adapt(argv: list[str], tmp: Path) -> list[str]:
         scenario = bool(args) and not args[0].startswith("-") or "--from" in args
         if not scenario:
             args = _set_option(args, "--tmax", str(SHORT_S))
+            if "--checkpoint-every" in args:     # checkpoints inside the shortened run
+                args = _set_option(args, "--checkpoint-every", str(SHORT_S / 3))
         args = _set_option(args, "--out", str(tmp / "run")) + ["--no-plot"]
     elif cmd in ("cp-table", "modes"):
         args = _set_option(args, "--out", str(tmp / Path(args[args.index("--out") + 1]).name))
