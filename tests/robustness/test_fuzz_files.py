@@ -365,3 +365,18 @@ def test_broken_bts_header_is_one_line(tmp_path, offset, raw, message):
     with pytest.raises(ConfigError) as ex:
         read_bts(p)
     assert str(ex.value).startswith(f"{p}: {message}"), str(ex.value)
+
+
+def test_truncated_outlist_is_one_line(deck_copy):
+    """Before: a ServoDyn file cut before its OutList's END line made openfast_io's reader loop
+    for ever (found by test_mutated_openfast_deck)."""
+    from wtsim.model.deck import read_deck
+    f = deck_copy / "NRELOffshrBsline5MW_Onshore_ServoDyn.dat"
+    original = f.read_text()
+    f.write_text(original[: original.index("END of input file")])
+    try:
+        with pytest.raises(ConfigError) as ex:
+            read_deck(deck_copy / "NREL-5MW.fst")
+    finally:
+        f.write_text(original)
+    assert str(ex.value).startswith(f"{f}: OutList: expected the output list to end with a line starting with END")

@@ -185,6 +185,7 @@ class _Reader:
     def run(self, what: str, file: Path, fn, *args) -> None:
         if not file.is_file():
             raise ConfigError(self.fst, what, f"expected an existing {what} input file; got {file}")
+        _check_outlist_end(file)
         buf = io.StringIO()
         try:
             with contextlib.redirect_stdout(buf):
@@ -195,6 +196,16 @@ class _Reader:
         except Exception as e:  # openfast_io raises bare exceptions on malformed files
             raise ConfigError(file, None, f"cannot read this {what} input ({type(e).__name__}: "
                               f"{str(e).splitlines()[0] if str(e) else ''}); is it an OpenFAST v4/v5 file?") from None
+
+
+def _check_outlist_end(file: Path) -> None:
+    """An ``OutList`` must end with a line starting with ``END`` (OpenFAST's rule); without it
+    openfast_io's reader loops for ever at the end of the file (a truncated file)."""
+    lines = file.read_text(errors="replace").splitlines()
+    i = next((k for k, ln in enumerate(lines) if "OutList" in ln.split()[:2]), None)   # the key's line
+    if i is not None and not any(ln.strip()[:3].upper() == "END" for ln in lines[i + 1:]):
+        raise ConfigError(file, "OutList", "expected the output list to end with a line starting with END "
+                          "(as OpenFAST asks); got the end of the file (truncated?)")
 
 
 def _check_supported(fst: Path, f: dict, ed: dict, ed_file: Path) -> None:
