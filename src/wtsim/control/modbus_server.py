@@ -68,14 +68,18 @@ class SharedRegisters:
 
     # the server's side
     def read_inputs(self) -> list[int]:
+        """A consistent copy of the inputs; after many tries (a writer killed between its two
+        increments leaves the counter odd for ever) the values as they stand, so the server's
+        loop is never held and still notices that its simulator is gone."""
         h = self.header
-        while True:
+        for _ in range(100_000):
             s1 = int(h[0])
             if s1 & 1:
                 continue
             v = self.inputs.tolist()
             if int(h[0]) == s1:
                 return v
+        return self.inputs.tolist()
 
     @property
     def stopped(self) -> bool:
